@@ -1,0 +1,100 @@
+use sphkit::{Boundary, Particles, PeriodicBox, Result, SphError, Vector};
+
+/// Periodic boundary along chosen axes of the box `[min, max)`.
+///
+/// The engine wraps positions and uses minimum-image separations on the declared axes; this
+/// strategy declares them and checks the set-up: the box must be at least two interaction radii
+/// long on each periodic axis, and every particle must start inside it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Periodic<const D: usize> {
+    bx: PeriodicBox<D>,
+}
+
+impl<const D: usize> Periodic<D> {
+    /// Periodic along the axes flagged in `axes`, with extent `[min[k], max[k])` on each.
+    pub fn new(min: Vector<D>, max: Vector<D>, axes: [bool; D]) -> Result<Self> {
+        if !axes.iter().any(|&a| a) {
+            return Err(SphError::IncompatibleBoundary {
+                boundary: "periodic".into(),
+                reason: "no axis is periodic".into(),
+            });
+        }
+        for k in 0..D {
+            if axes[k] {
+                let l = max[k] - min[k];
+                if !(min[k].is_finite() && max[k].is_finite()) || l <= 0.0 {
+                    return Err(SphError::param(
+                        format!("periodic box length along axis {k}"),
+                        l,
+                        "must be finite and > 0",
+                    ));
+                }
+            }
+        }
+        Ok(Self { bx: PeriodicBox { min, max, axes } })
+    }
+
+    /// Periodic along every axis.
+    pub fn all(min: Vector<D>, max: Vector<D>) -> Result<Self> {
+        Self::new(min, max, [true; D])
+    }
+
+    /// Periodic along one axis only.
+    pub fn along(axis: usize, min: f64, max: f64) -> Result<Self> {
+        if axis >= D {
+            return Err(SphError::param("periodic axis", axis as f64, format!("must be < D = {D}")));
+        }
+        let mut lo = Vector::<D>::zeros();
+        let mut hi = Vector::<D>::zeros();
+        lo[axis] = min;
+        hi[axis] = max;
+        let mut axes = [false; D];
+        axes[axis] = true;
+        Self::new(lo, hi, axes)
+    }
+
+    /// The periodic box.
+    pub fn periodic_box(&self) -> &PeriodicBox<D> {
+        &self.bx
+    }
+}
+
+impl<const D: usize> Boundary<D> for Periodic<D> {
+    fn name(&self) -> &str {
+        "periodic"
+    }
+
+    fn periodic(&self) -> Option<PeriodicBox<D>> {
+        Some(self.bx)
+    }
+
+    fn validate(&self, particles: &Particles<D>, support: f64) -> Result<()> {
+        let rc = support * particles.max_h();
+        for k in 0..D {
+            if self.bx.axes[k] && self.bx.length(k) < 2.0 * rc {
+                return Err(SphError::IncompatibleBoundary {
+                    boundary: "periodic".into(),
+                    reason: format!(
+                        "box length {} along axis {k} is below twice the interaction radius {rc}",
+                        self.bx.length(k)
+                    ),
+                });
+            }
+        }
+        for i in particles.alive_indices() {
+            let x = particles.pos()[i];
+            for k in 0..D {
+                if self.bx.axes[k] && !(x[k] >= self.bx.min[k] && x[k] < self.bx.max[k]) {
+                    return Err(SphError::OutsidePeriodicBox {
+                        index: i,
+                        position: x.as_slice().to_vec(),
+                        axis: k,
+                        min: self.bx.min[k],
+                        max: self.bx.max[k],
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}

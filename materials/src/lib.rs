@@ -1,0 +1,153 @@
+//! Built-in materials for sphkit: a Newtonian fluid (Eqs. 9–11 of the reference paper) with a
+//! linear or Tait equation of state.
+//!
+//! Implemented through sphkit's public [`Material`] trait only, as a user's material would be.
+
+#![warn(missing_docs)]
+
+use serde::{Deserialize, Serialize};
+use sphkit::error::{check_non_negative, check_positive};
+use sphkit::{Material, Result, SphError, Tensor};
+
+/// Equation of state of a weakly compressible fluid.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type")]
+pub enum EquationOfState {
+    /// `p = c0² (ρ − ρ0) + p_b` (Eq. 28 of the reference paper, with a background pressure).
+    Linear,
+    /// Tait (Cole 1948; Monaghan 1994): `p = B[(ρ/ρ0)^γ − 1] + p_b`, `B = ρ0 c0²/γ`.
+    Tait {
+        /// Exponent γ (7 for water).
+        gamma: f64,
+    },
+}
+
+/// How the viscous stress enters the momentum equation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "type")]
+pub enum ViscousForm {
+    /// The solver's pairwise laminar term of Morris, Fox & Zhu (1997). Accurate near walls with
+    /// first kernel derivatives only; the default.
+    Morris,
+    /// The paper's Eqs. 10–11: SPH velocity gradient, `τ = μ(∇v + ∇vᵀ − 2/3 (∇·v) I)`, then the
+    /// divergence of the stress. The 2/3 is the paper's (Stokes' hypothesis in 3D) in every D.
+    StressTensor,
+}
+
+/// A Newtonian fluid: `σ = −p I + τ` (Eq. 9) with the viscous stress of Eq. 10.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct NewtonianFluid {
+    /// Reference density ρ0.
+    pub rho0: f64,
+    /// Reference (artificial) sound speed c0.
+    pub c0: f64,
+    /// Dynamic viscosity μ.
+    pub mu: f64,
+    /// Equation of state.
+    pub eos: EquationOfState,
+    /// Viscous form.
+    pub viscous: ViscousForm,
+    /// Background pressure p_b added to the equation of state (0 by default).
+    pub background_pressure: f64,
+}
+
+impl NewtonianFluid {
+    /// A fluid with the linear equation of state and the Morris viscous form; validates the values.
+    pub fn new(rho0: f64, c0: f64, mu: f64) -> Result<Self> {
+        Self { rho0, c0, mu, eos: EquationOfState::Linear, viscous: ViscousForm::Morris, background_pressure: 0.0 }
+            .validated()
+    }
+
+    /// Switches to the Tait equation of state with exponent `gamma`.
+    pub fn with_tait(mut self, gamma: f64) -> Result<Self> {
+        self.eos = EquationOfState::Tait { gamma };
+        self.validated()
+    }
+
+    /// Chooses the viscous form.
+    pub fn with_viscous_form(mut self, form: ViscousForm) -> Self {
+        self.viscous = form;
+        self
+    }
+
+    /// Sets the background pressure.
+    pub fn with_background_pressure(mut self, p_b: f64) -> Result<Self> {
+        self.background_pressure = p_b;
+        self.validated()
+    }
+
+    /// Checks every parameter, naming the first bad one.
+    pub fn validated(self) -> Result<Self> {
+        check_positive("rho0", self.rho0)?;
+        check_positive("c0", self.c0)?;
+        check_non_negative("mu", self.mu)?;
+        if !self.background_pressure.is_finite() {
+            return Err(SphError::param("background_pressure", self.background_pressure, "must be finite"));
+        }
+        if let EquationOfState::Tait { gamma } = self.eos {
+            check_positive("gamma", gamma)?;
+        }
+        Ok(self)
+    }
+}
+
+impl<const D: usize> Material<D> for NewtonianFluid {
+    fn name(&self) -> &str {
+        "newtonian fluid"
+    }
+
+    fn rest_density(&self) -> f64 {
+        self.rho0
+    }
+
+    fn sound_speed(&self) -> f64 {
+        self.c0
+    }
+
+    fn pressure(&self, rho: f64) -> f64 {
+        self.background_pressure
+            + match self.eos {
+                EquationOfState::Linear => self.c0 * self.c0 * (rho - self.rho0),
+                EquationOfState::Tait { gamma } => {
+                    self.rho0 * self.c0 * self.c0 / gamma * ((rho / self.rho0).powf(gamma) - 1.0)
+                }
+            }
+    }
+
+    fn density(&self, p: f64) -> f64 {
+        let p = p - self.background_pressure;
+        match self.eos {
+            EquationOfState::Linear => self.rho0 + p / (self.c0 * self.c0),
+            EquationOfState::Tait { gamma } => {
+                let b = self.rho0 * self.c0 * self.c0 / gamma;
+                // Below −B the Tait law has no density; clamp to a near-vacuum instead of NaN.
+                self.rho0 * (p / b + 1.0).max(1e-6).powf(1.0 / gamma)
+            }
+        }
+    }
+
+    fn pairwise_viscosity(&self) -> f64 {
+        match self.viscous {
+            ViscousForm::Morris => self.mu,
+            ViscousForm::StressTensor => 0.0,
+        }
+    }
+
+    fn kinematic_viscosity(&self) -> f64 {
+        self.mu / self.rho0
+    }
+
+    fn needs_velocity_gradient(&self) -> bool {
+        self.viscous == ViscousForm::StressTensor
+    }
+
+    fn extra_stress(&self, grad_v: &Tensor<D>, _state: &Tensor<D>) -> Tensor<D> {
+        match self.viscous {
+            ViscousForm::Morris => Tensor::zeros(),
+            ViscousForm::StressTensor => {
+                let div = grad_v.trace();
+                (grad_v + grad_v.transpose() - Tensor::<D>::identity() * (2.0 / 3.0 * div)) * self.mu
+            }
+        }
+    }
+}

@@ -1,0 +1,145 @@
+//! The boundary trait and the periodic box the engine applies.
+
+use crate::dim::Vector;
+use crate::error::{Result, SphError};
+use crate::neighbour::NeighbourList;
+use crate::particles::Particles;
+
+/// Axes along which the domain wraps, with the box extent on each.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodicBox<const D: usize> {
+    /// Lower corner (used on periodic axes only).
+    pub min: Vector<D>,
+    /// Upper corner (used on periodic axes only).
+    pub max: Vector<D>,
+    /// Which axes are periodic.
+    pub axes: [bool; D],
+}
+
+impl<const D: usize> Default for PeriodicBox<D> {
+    fn default() -> Self {
+        Self::none()
+    }
+}
+
+impl<const D: usize> PeriodicBox<D> {
+    /// No periodic axis.
+    pub fn none() -> Self {
+        Self { min: Vector::zeros(), max: Vector::zeros(), axes: [false; D] }
+    }
+
+    /// Whether any axis is periodic.
+    pub fn any(&self) -> bool {
+        self.axes.iter().any(|&a| a)
+    }
+
+    /// Box length along axis `k`.
+    pub fn length(&self, k: usize) -> f64 {
+        self.max[k] - self.min[k]
+    }
+
+    /// Minimum-image separation: wraps `d` on periodic axes into `[−L/2, L/2]`.
+    #[inline]
+    pub fn min_image(&self, mut d: Vector<D>) -> Vector<D> {
+        for k in 0..D {
+            if self.axes[k] {
+                let l = self.max[k] - self.min[k];
+                d[k] -= l * (d[k] / l).round();
+            }
+        }
+        d
+    }
+
+    /// Wraps a position into the box on periodic axes.
+    #[inline]
+    pub fn wrap(&self, mut x: Vector<D>) -> Vector<D> {
+        for k in 0..D {
+            if self.axes[k] {
+                let l = self.max[k] - self.min[k];
+                let mut y = x[k] - self.min[k];
+                y -= l * (y / l).floor();
+                // Rounding can land exactly on L; keep the half-open interval.
+                if y >= l {
+                    y -= l;
+                }
+                x[k] = self.min[k] + y;
+            }
+        }
+        x
+    }
+
+    /// Combines two boxes; an axis declared periodic by both must have the same extent.
+    pub fn merge(&self, other: &Self) -> Result<Self> {
+        let mut out = *self;
+        for k in 0..D {
+            if other.axes[k] {
+                if self.axes[k] && (self.min[k] != other.min[k] || self.max[k] != other.max[k]) {
+                    return Err(SphError::IncompatibleBoundary {
+                        boundary: "periodic".into(),
+                        reason: format!("two boundaries declare axis {k} periodic with different extents"),
+                    });
+                }
+                out.axes[k] = true;
+                out.min[k] = other.min[k];
+                out.max[k] = other.max[k];
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// What a boundary hook may read and change during a step.
+pub struct StepContext<'a, const D: usize> {
+    /// The particle store: boundaries may change values, life status, spawn and delete.
+    pub particles: &'a mut Particles<D>,
+    /// Simulated time at this hook.
+    pub time: f64,
+    /// Current time step.
+    pub dt: f64,
+    /// Step counter (number of completed steps).
+    pub step: u64,
+    /// The periodic box in force.
+    pub periodic: &'a PeriodicBox<D>,
+    /// Kernel support radius in units of h.
+    pub support: f64,
+}
+
+/// A boundary strategy: periodic axes, inflow/outflow, planes, …
+///
+/// The solver calls the hooks in this order in every step: [`Boundary::prescribe`] after the first
+/// half kick, [`Boundary::after_drift`] after positions move (and periodic wrapping),
+/// [`Boundary::after_neighbour_search`] once neighbour lists are fresh (if it spawns or deletes,
+/// the solver searches again), then after the forces and the second half kick
+/// [`Boundary::prescribe`] again. Several boundaries compose as a `Vec<Box<dyn Boundary<D>>>`,
+/// called in order.
+pub trait Boundary<const D: usize>: Send + Sync {
+    /// A short name for messages.
+    fn name(&self) -> &str;
+
+    /// Axes this boundary makes periodic, if any. The engine then wraps positions and uses
+    /// minimum-image separations on them.
+    fn periodic(&self) -> Option<PeriodicBox<D>> {
+        None
+    }
+
+    /// Checks that the boundary fits the initial particles; called once when the simulation is
+    /// built. `support` is the kernel support radius in units of h.
+    fn validate(&self, _particles: &Particles<D>, _support: f64) -> Result<()> {
+        Ok(())
+    }
+
+    /// Called after positions are updated (and wrapped). May change status, spawn and delete.
+    fn after_drift(&mut self, _ctx: &mut StepContext<'_, D>) -> Result<()> {
+        Ok(())
+    }
+
+    /// Called with fresh neighbour lists. May change status, spawn and delete (the solver then
+    /// searches again before computing forces).
+    fn after_neighbour_search(&mut self, _ctx: &mut StepContext<'_, D>, _neighbours: &NeighbourList) -> Result<()> {
+        Ok(())
+    }
+
+    /// Called after every velocity update: overwrite the velocities of particles whose velocity is
+    /// prescribed (new-borns of an inlet, a moving wall, …).
+    fn prescribe(&mut self, _particles: &mut Particles<D>, _time: f64) {}
+}

@@ -1,0 +1,46 @@
+//! # sphkit
+//!
+//! A dimension-generic, trait-based Smoothed Particle Hydrodynamics (SPH) engine aimed at blood flow
+//! through vessels of real, complex shape.
+//!
+//! The engine is generic over the spatial dimension `D` (1, 2 or 3) and over three plug-in traits:
+//!
+//! * [`Kernel`]: the smoothing kernel `W(r, h)` and its radial derivative;
+//! * [`Material`]: equation of state, stress from the velocity gradient and the material state,
+//!   and the rate of that state;
+//! * [`Boundary`]: hooks around the position update and after the neighbour search, where a strategy
+//!   may change life status, spawn and delete particles, prescribe velocities or declare periodic axes.
+//!
+//! All per-particle state lives in one struct-of-arrays, [`Particles`]. The solver
+//! ([`Simulation`]) integrates weakly compressible SPH with a kick–drift–kick leapfrog, finds
+//! neighbours with a cell-linked list ([`CellList`]) or a k-d tree ([`KdTreeSearch`]), treats fixed
+//! wall particles with the dummy-particle no-slip scheme of Adami et al. (2012), and writes ParaView
+//! files ([`output::VtkSeries`]).
+//!
+//! The built-in kernels, materials and boundaries live in the member crates `sphkit-kernels`,
+//! `sphkit-materials` and `sphkit-boundaries`, written against this crate's public API only, as a
+//! user's own crate would be.
+
+#![warn(missing_docs)]
+
+pub mod boundary;
+pub mod dim;
+pub mod error;
+pub mod geometry;
+pub mod kernel;
+pub mod material;
+pub mod neighbour;
+pub mod output;
+pub mod particles;
+pub mod solver;
+pub mod status;
+
+pub use boundary::{Boundary, PeriodicBox, StepContext};
+pub use dim::{Tensor, Vector};
+pub use error::{Result, SphError};
+pub use kernel::Kernel;
+pub use material::Material;
+pub use neighbour::{BruteForce, CellList, KdTreeSearch, NeighbourList, NeighbourSearch};
+pub use particles::{ParticleFields, ParticleInit, Particles};
+pub use solver::{ArtificialViscosity, Simulation, SimulationBuilder, SolverParams, Timings};
+pub use status::LifeStatus;

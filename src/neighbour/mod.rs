@@ -1,0 +1,115 @@
+//! Neighbour search behind one trait: a cell-linked list (paper section 4.4), a k-d tree on kiddo,
+//! and brute force for reference.
+//!
+//! **Pair rule.** Particles `i ≠ j` are neighbours when their (minimum-image) distance is below
+//! `support · max(h_i, h_j)`. Taking the larger smoothing length makes the relation symmetric and
+//! guarantees that the list contains every pair the solver can see, since the solver evaluates a
+//! pair with the mean `h̄ = (h_i + h_j)/2 ≤ max(h_i, h_j)`. Boundaries that judge contact with one
+//! particle's own h (a killer's small h, a mother's tuned h) filter the list further.
+
+mod brute_force;
+mod cell_list;
+mod kd_tree;
+
+pub use brute_force::BruteForce;
+pub use cell_list::CellList;
+pub use kd_tree::KdTreeSearch;
+
+use crate::boundary::PeriodicBox;
+use crate::error::{Result, SphError};
+use crate::particles::Particles;
+
+/// Neighbour lists, one contiguous list per slot (empty for dead slots), each sorted by slot.
+#[derive(Debug, Clone, Default)]
+pub struct NeighbourList {
+    lists: Vec<Vec<u32>>,
+    generation: u64,
+}
+
+impl NeighbourList {
+    /// An empty set of lists.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Neighbours of slot `i` (excluding `i` itself), in increasing slot order.
+    #[inline]
+    pub fn of(&self, i: usize) -> &[u32] {
+        self.lists.get(i).map(|l| l.as_slice()).unwrap_or(&[])
+    }
+
+    /// Number of slots covered.
+    pub fn len(&self) -> usize {
+        self.lists.len()
+    }
+
+    /// Whether no slot is covered.
+    pub fn is_empty(&self) -> bool {
+        self.lists.is_empty()
+    }
+
+    /// Total number of (directed) pairs.
+    pub fn total_pairs(&self) -> usize {
+        self.lists.iter().map(|l| l.len()).sum()
+    }
+
+    /// The [`Particles::generation`] the lists were built for.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+
+    /// Mutable access for search implementations: resizes to `n` slots, clearing every list but
+    /// keeping their capacity (no allocation per step once warm).
+    pub fn prepare(&mut self, n: usize, generation: u64) -> &mut [Vec<u32>] {
+        self.lists.resize_with(n, Vec::new);
+        for l in &mut self.lists {
+            l.clear();
+        }
+        self.generation = generation;
+        &mut self.lists
+    }
+}
+
+/// A neighbour search strategy.
+pub trait NeighbourSearch<const D: usize>: Send + Sync {
+    /// A short name for messages.
+    fn name(&self) -> &str;
+
+    /// Rebuilds `out` for the live particles following the pair rule of this module.
+    fn search(
+        &mut self,
+        particles: &Particles<D>,
+        support: f64,
+        periodic: &PeriodicBox<D>,
+        out: &mut NeighbourList,
+    ) -> Result<()>;
+
+    /// Live slots in cell order from the last search, if the method has cells; the solver uses it
+    /// to sort the particle store for memory locality.
+    fn cell_order(&self) -> Option<&[usize]> {
+        None
+    }
+}
+
+/// The pair rule: whether `i` and `j` are neighbours, given their minimum-image separation squared.
+#[inline]
+pub fn within_support(r2: f64, hi: f64, hj: f64, support: f64) -> bool {
+    let rc = support * hi.max(hj);
+    r2 < rc * rc
+}
+
+/// Checks that the periodic box is large enough for minimum-image separations with cut-off `rc`.
+pub(crate) fn check_box<const D: usize>(periodic: &PeriodicBox<D>, rc: f64) -> Result<()> {
+    for k in 0..D {
+        if periodic.axes[k] && periodic.length(k) < 2.0 * rc {
+            return Err(SphError::IncompatibleBoundary {
+                boundary: "periodic".into(),
+                reason: format!(
+                    "box length {} along axis {k} is less than twice the interaction radius {rc}",
+                    periodic.length(k)
+                ),
+            });
+        }
+    }
+    Ok(())
+}

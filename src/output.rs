@@ -1,0 +1,108 @@
+//! Output: one ParaView `.vtu` file per frame plus a `.pvd` collection, so ParaView opens the
+//! whole run as a time series.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use vtkio::model::{
+    Attribute, Attributes, ByteOrder, CellType, Cells, DataSet, IOBuffer, UnstructuredGridPiece, Version,
+    VertexNumbers, Vtk,
+};
+
+use crate::dim::to_3d;
+use crate::error::{Result, SphError};
+use crate::particles::Particles;
+
+/// Writes the live particles to one XML `.vtu` file: points padded to 3 components, one vertex
+/// cell each, and point data velocity, density, pressure, life status code, id, mass, h, material
+/// and group.
+pub fn write_vtu<const D: usize>(path: &Path, particles: &Particles<D>) -> Result<()> {
+    let idx: Vec<usize> = particles.alive_indices().collect();
+    let n = idx.len();
+    let mut points = Vec::with_capacity(3 * n);
+    let mut vel = Vec::with_capacity(3 * n);
+    for &i in &idx {
+        points.extend_from_slice(&to_3d(&particles.pos()[i]));
+        vel.extend_from_slice(&to_3d(&particles.vel()[i]));
+    }
+    let scalar = |name: &str, data: IOBuffer| Attribute::scalars(name, 1).with_data(data);
+    let pick = |v: &[f64]| -> Vec<f64> { idx.iter().map(|&i| v[i]).collect() };
+    let point_data = vec![
+        Attribute::vectors("velocity").with_data(IOBuffer::new(vel)),
+        scalar("density", IOBuffer::new(pick(particles.rho()))),
+        scalar("pressure", IOBuffer::new(pick(particles.p()))),
+        scalar("status", IOBuffer::new(idx.iter().map(|&i| particles.status()[i].code()).collect::<Vec<i32>>())),
+        scalar("id", IOBuffer::new(idx.iter().map(|&i| particles.id()[i]).collect::<Vec<u64>>())),
+        scalar("mass", IOBuffer::new(pick(particles.mass()))),
+        scalar("h", IOBuffer::new(pick(particles.h()))),
+        scalar("material", IOBuffer::new(idx.iter().map(|&i| particles.material()[i] as u32).collect::<Vec<u32>>())),
+        scalar("group", IOBuffer::new(idx.iter().map(|&i| particles.group()[i]).collect::<Vec<u32>>())),
+    ];
+    let vtk = Vtk {
+        version: Version::new((1, 0)),
+        title: "sphkit particles".into(),
+        byte_order: ByteOrder::LittleEndian,
+        file_path: None,
+        data: DataSet::inline(UnstructuredGridPiece {
+            points: IOBuffer::new(points),
+            cells: Cells {
+                cell_verts: VertexNumbers::XML {
+                    connectivity: (0..n as u64).collect(),
+                    offsets: (1..=n as u64).collect(),
+                },
+                types: vec![CellType::Vertex; n],
+            },
+            data: Attributes { point: point_data, cell: Vec::new() },
+        }),
+    };
+    vtk.export(path).map_err(|e| SphError::Output(format!("{}: {e:?}", path.display())))
+}
+
+/// A series of `.vtu` frames in one folder, indexed by a `.pvd` file rewritten after every frame
+/// so that a run stopped early still opens in ParaView.
+#[derive(Debug, Clone)]
+pub struct VtkSeries {
+    dir: PathBuf,
+    name: String,
+    frames: Vec<(f64, String)>,
+}
+
+impl VtkSeries {
+    /// Creates the folder (if needed) for frames named `NAME_00000.vtu` and `NAME.pvd`.
+    pub fn new(dir: impl AsRef<Path>, name: &str) -> Result<Self> {
+        let dir = dir.as_ref().to_path_buf();
+        std::fs::create_dir_all(&dir).map_err(|e| SphError::Output(format!("{}: {e}", dir.display())))?;
+        Ok(Self { dir, name: name.to_string(), frames: Vec::new() })
+    }
+
+    /// Writes one frame at simulated time `time` and updates the `.pvd`; returns the frame's path.
+    pub fn write<const D: usize>(&mut self, particles: &Particles<D>, time: f64) -> Result<PathBuf> {
+        let file = format!("{}_{:05}.vtu", self.name, self.frames.len());
+        let path = self.dir.join(&file);
+        write_vtu(&path, particles)?;
+        self.frames.push((time, file));
+        let mut pvd = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n");
+        for (t, f) in &self.frames {
+            let _ = writeln!(pvd, "    <DataSet timestep=\"{t:e}\" group=\"\" part=\"0\" file=\"{f}\"/>");
+        }
+        pvd.push_str("  </Collection>\n</VTKFile>\n");
+        let pvd_path = self.dir.join(format!("{}.pvd", self.name));
+        std::fs::write(&pvd_path, pvd).map_err(|e| SphError::Output(format!("{}: {e}", pvd_path.display())))?;
+        Ok(path)
+    }
+
+    /// Number of frames written.
+    pub fn len(&self) -> usize {
+        self.frames.len()
+    }
+
+    /// Whether no frame was written yet.
+    pub fn is_empty(&self) -> bool {
+        self.frames.is_empty()
+    }
+
+    /// Path of the `.pvd` collection.
+    pub fn pvd_path(&self) -> PathBuf {
+        self.dir.join(format!("{}.pvd", self.name))
+    }
+}

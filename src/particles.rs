@@ -1,0 +1,459 @@
+//! The particle store: one struct-of-arrays owning all per-particle state.
+//!
+//! Spawning, deleting and reordering happen here and nowhere else. Slots of deleted particles are
+//! reused by later spawns, so the capacity stops growing once inflow and outflow balance. Every
+//! particle has a stable id that never changes (not even when the store is reordered) and is never
+//! handed out twice.
+
+use crate::dim::{Tensor, Vector};
+use crate::error::{Result, SphError};
+use crate::status::LifeStatus;
+
+/// Initial data of one particle, validated by [`Particles::spawn`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParticleInit<const D: usize> {
+    /// Position.
+    pub pos: Vector<D>,
+    /// Velocity.
+    pub vel: Vector<D>,
+    /// Density.
+    pub rho: f64,
+    /// Mass.
+    pub mass: f64,
+    /// Smoothing length.
+    pub h: f64,
+    /// Material state (deviatoric stress of a solid; unused by a Newtonian fluid).
+    pub stress: Tensor<D>,
+    /// Life status.
+    pub status: LifeStatus,
+    /// Index into the simulation's list of materials.
+    pub material: usize,
+    /// A fixed particle never moves (walls, mothers, killers, clamped solid particles).
+    pub fixed: bool,
+    /// Free user tag, e.g. which inlet or outlet a particle belongs to.
+    pub group: u32,
+    /// Initial position, the reference point of lifecycle copies. Defaults to `pos`.
+    pub init_pos: Option<Vector<D>>,
+}
+
+impl<const D: usize> ParticleInit<D> {
+    /// An adult, free particle of material 0 at rest.
+    pub fn new(pos: Vector<D>, mass: f64, rho: f64, h: f64) -> Self {
+        Self {
+            pos,
+            vel: Vector::zeros(),
+            rho,
+            mass,
+            h,
+            stress: Tensor::zeros(),
+            status: LifeStatus::Adult,
+            material: 0,
+            fixed: false,
+            group: 0,
+            init_pos: None,
+        }
+    }
+
+    /// Sets the velocity.
+    pub fn with_velocity(mut self, vel: Vector<D>) -> Self {
+        self.vel = vel;
+        self
+    }
+
+    /// Sets the life status; walls, mothers and killers are made fixed.
+    pub fn with_status(mut self, status: LifeStatus) -> Self {
+        self.status = status;
+        if matches!(status, LifeStatus::Wall | LifeStatus::Mother | LifeStatus::Killer) {
+            self.fixed = true;
+        }
+        self
+    }
+
+    /// Sets the material index.
+    pub fn with_material(mut self, material: usize) -> Self {
+        self.material = material;
+        self
+    }
+
+    /// Sets the fixed flag.
+    pub fn with_fixed(mut self, fixed: bool) -> Self {
+        self.fixed = fixed;
+        self
+    }
+
+    /// Sets the group tag.
+    pub fn with_group(mut self, group: u32) -> Self {
+        self.group = group;
+        self
+    }
+
+    /// Sets the material state.
+    pub fn with_stress(mut self, stress: Tensor<D>) -> Self {
+        self.stress = stress;
+        self
+    }
+
+    /// Sets the initial (reference) position, if it differs from `pos`.
+    pub fn with_init_pos(mut self, init_pos: Vector<D>) -> Self {
+        self.init_pos = Some(init_pos);
+        self
+    }
+
+    fn validate(&self, index: usize) -> Result<()> {
+        let bad = |reason: String| Err(SphError::InvalidParticle { index, reason });
+        if self.pos.iter().any(|x| !x.is_finite()) {
+            return bad(format!("position {:?} is not finite", self.pos.as_slice()));
+        }
+        if self.vel.iter().any(|x| !x.is_finite()) {
+            return bad(format!("velocity {:?} is not finite", self.vel.as_slice()));
+        }
+        if !(self.mass.is_finite() && self.mass > 0.0) {
+            return bad(format!("mass = {} must be finite and > 0", self.mass));
+        }
+        if !(self.rho.is_finite() && self.rho > 0.0) {
+            return bad(format!("density = {} must be finite and > 0", self.rho));
+        }
+        if !(self.h.is_finite() && self.h > 0.0) {
+            return bad(format!("smoothing length h = {} must be finite and > 0", self.h));
+        }
+        if self.stress.iter().any(|x| !x.is_finite()) {
+            return bad("stress is not finite".into());
+        }
+        if let Some(p) = self.init_pos {
+            if p.iter().any(|x| !x.is_finite()) {
+                return bad("initial position is not finite".into());
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Simultaneous access to every field of the store: rates and integrated quantities mutable,
+/// identity and topology (status, material, ids, liveness) read-only. Lets a solver or boundary
+/// update one field from others without copying.
+pub struct ParticleFields<'a, const D: usize> {
+    /// Positions.
+    pub pos: &'a mut [Vector<D>],
+    /// Velocities.
+    pub vel: &'a mut [Vector<D>],
+    /// Accelerations.
+    pub acc: &'a mut [Vector<D>],
+    /// Densities.
+    pub rho: &'a mut [f64],
+    /// Density rates.
+    pub drho: &'a mut [f64],
+    /// Pressures.
+    pub p: &'a mut [f64],
+    /// Material states.
+    pub stress: &'a mut [Tensor<D>],
+    /// Material state rates.
+    pub dstress: &'a mut [Tensor<D>],
+    /// Masses.
+    pub mass: &'a [f64],
+    /// Smoothing lengths.
+    pub h: &'a [f64],
+    /// Life statuses.
+    pub status: &'a [LifeStatus],
+    /// Material indices.
+    pub material: &'a [usize],
+    /// Initial positions.
+    pub init_pos: &'a [Vector<D>],
+    /// Fixed flags.
+    pub fixed: &'a [bool],
+    /// Group tags.
+    pub group: &'a [u32],
+    /// Ids.
+    pub id: &'a [u64],
+    /// Liveness.
+    pub alive: &'a [bool],
+}
+
+/// Struct-of-arrays store of all particles.
+///
+/// Slices returned by the `*_mut` accessors let boundaries and users change values but never the
+/// number of slots: spawning and deleting go through [`Particles::spawn`] and
+/// [`Particles::delete`]. Dead slots keep their last values and are skipped by the solver.
+#[derive(Debug, Clone, Default)]
+pub struct Particles<const D: usize> {
+    pos: Vec<Vector<D>>,
+    vel: Vec<Vector<D>>,
+    acc: Vec<Vector<D>>,
+    rho: Vec<f64>,
+    drho: Vec<f64>,
+    p: Vec<f64>,
+    mass: Vec<f64>,
+    h: Vec<f64>,
+    stress: Vec<Tensor<D>>,
+    dstress: Vec<Tensor<D>>,
+    status: Vec<LifeStatus>,
+    material: Vec<usize>,
+    init_pos: Vec<Vector<D>>,
+    fixed: Vec<bool>,
+    group: Vec<u32>,
+    id: Vec<u64>,
+    alive: Vec<bool>,
+    free: Vec<usize>,
+    next_id: u64,
+    generation: u64,
+}
+
+macro_rules! accessors {
+    ($($field:ident, $field_mut:ident: $ty:ty, $doc:literal;)*) => {
+        $(
+            #[doc = concat!("Per-slot ", $doc, ".")]
+            pub fn $field(&self) -> &[$ty] {
+                &self.$field
+            }
+            #[doc = concat!("Per-slot ", $doc, ", mutable (the number of slots cannot change).")]
+            pub fn $field_mut(&mut self) -> &mut [$ty] {
+                &mut self.$field
+            }
+        )*
+    };
+}
+
+impl<const D: usize> Particles<D> {
+    /// An empty store.
+    pub fn new() -> Self {
+        const { crate::dim::assert_dim::<D>() };
+        Self::default()
+    }
+
+    /// Builds a store from initial data, validating every particle.
+    pub fn from_inits(inits: impl IntoIterator<Item = ParticleInit<D>>) -> Result<Self> {
+        let mut p = Self::new();
+        for init in inits {
+            p.spawn(init)?;
+        }
+        Ok(p)
+    }
+
+    accessors! {
+        pos, pos_mut: Vector<D>, "position";
+        vel, vel_mut: Vector<D>, "velocity";
+        acc, acc_mut: Vector<D>, "acceleration from the last force evaluation";
+        rho, rho_mut: f64, "density";
+        drho, drho_mut: f64, "density rate from the last evaluation";
+        p, p_mut: f64, "pressure";
+        mass, mass_mut: f64, "mass";
+        h, h_mut: f64, "smoothing length";
+        stress, stress_mut: Tensor<D>, "material state: deviatoric (solid) or viscous (fluid) stress";
+        dstress, dstress_mut: Tensor<D>, "rate of the material state";
+        status, status_mut: LifeStatus, "life status";
+        material, material_mut: usize, "material index";
+        init_pos, init_pos_mut: Vector<D>, "initial (reference) position";
+        fixed, fixed_mut: bool, "fixed flag";
+        group, group_mut: u32, "user group tag";
+    }
+
+    /// Borrows all fields at once (see [`ParticleFields`]).
+    pub fn fields(&mut self) -> ParticleFields<'_, D> {
+        ParticleFields {
+            pos: &mut self.pos,
+            vel: &mut self.vel,
+            acc: &mut self.acc,
+            rho: &mut self.rho,
+            drho: &mut self.drho,
+            p: &mut self.p,
+            stress: &mut self.stress,
+            dstress: &mut self.dstress,
+            mass: &self.mass,
+            h: &self.h,
+            status: &self.status,
+            material: &self.material,
+            init_pos: &self.init_pos,
+            fixed: &self.fixed,
+            group: &self.group,
+            id: &self.id,
+            alive: &self.alive,
+        }
+    }
+
+    /// Stable unique ids per slot.
+    pub fn id(&self) -> &[u64] {
+        &self.id
+    }
+
+    /// Whether each slot holds a live particle.
+    pub fn alive(&self) -> &[bool] {
+        &self.alive
+    }
+
+    /// Whether slot `i` holds a live particle.
+    pub fn is_alive(&self, i: usize) -> bool {
+        self.alive.get(i).copied().unwrap_or(false)
+    }
+
+    /// Number of slots (live and dead): the store's capacity in use.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// Whether the store has no slots at all.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Number of live particles.
+    pub fn n_alive(&self) -> usize {
+        self.len() - self.free.len()
+    }
+
+    /// Number of live particles with the given status.
+    pub fn count_status(&self, status: LifeStatus) -> usize {
+        (0..self.len()).filter(|&i| self.alive[i] && self.status[i] == status).count()
+    }
+
+    /// Slots of live particles, in storage order.
+    pub fn alive_indices(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).filter(move |&i| self.alive[i])
+    }
+
+    /// Changes whenever slots are spawned, deleted or reordered, so that neighbour lists built
+    /// before can be recognised as stale.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+
+    /// The id the next spawned particle will get.
+    pub fn next_id(&self) -> u64 {
+        self.next_id
+    }
+
+    /// Adds a particle (reusing a dead slot if there is one) and returns its slot.
+    pub fn spawn(&mut self, init: ParticleInit<D>) -> Result<usize> {
+        let slot = self.free.last().copied().unwrap_or(self.len());
+        init.validate(slot)?;
+        let id = self.next_id;
+        self.next_id += 1;
+        self.generation += 1;
+        let init_pos = init.init_pos.unwrap_or(init.pos);
+        if let Some(slot) = self.free.pop() {
+            self.pos[slot] = init.pos;
+            self.vel[slot] = init.vel;
+            self.acc[slot] = Vector::zeros();
+            self.rho[slot] = init.rho;
+            self.drho[slot] = 0.0;
+            self.p[slot] = 0.0;
+            self.mass[slot] = init.mass;
+            self.h[slot] = init.h;
+            self.stress[slot] = init.stress;
+            self.dstress[slot] = Tensor::zeros();
+            self.status[slot] = init.status;
+            self.material[slot] = init.material;
+            self.init_pos[slot] = init_pos;
+            self.fixed[slot] = init.fixed;
+            self.group[slot] = init.group;
+            self.id[slot] = id;
+            self.alive[slot] = true;
+            Ok(slot)
+        } else {
+            self.pos.push(init.pos);
+            self.vel.push(init.vel);
+            self.acc.push(Vector::zeros());
+            self.rho.push(init.rho);
+            self.drho.push(0.0);
+            self.p.push(0.0);
+            self.mass.push(init.mass);
+            self.h.push(init.h);
+            self.stress.push(init.stress);
+            self.dstress.push(Tensor::zeros());
+            self.status.push(init.status);
+            self.material.push(init.material);
+            self.init_pos.push(init_pos);
+            self.fixed.push(init.fixed);
+            self.group.push(init.group);
+            self.id.push(id);
+            self.alive.push(true);
+            Ok(self.len() - 1)
+        }
+    }
+
+    /// Reads slot `i` back as initial data (same position, velocity, state, status, …), e.g. to
+    /// copy a particle. The copy gets a new id when spawned.
+    pub fn to_init(&self, i: usize) -> ParticleInit<D> {
+        ParticleInit {
+            pos: self.pos[i],
+            vel: self.vel[i],
+            rho: self.rho[i],
+            mass: self.mass[i],
+            h: self.h[i],
+            stress: self.stress[i],
+            status: self.status[i],
+            material: self.material[i],
+            fixed: self.fixed[i],
+            group: self.group[i],
+            init_pos: Some(self.init_pos[i]),
+        }
+    }
+
+    /// Deletes the particle in slot `i`; the slot is reused by a later spawn. Deleting a dead or
+    /// missing slot is an error, so that double deletion is caught.
+    pub fn delete(&mut self, i: usize) -> Result<()> {
+        if !self.is_alive(i) {
+            return Err(SphError::InvalidParticle {
+                index: i,
+                reason: "deleting a slot that holds no live particle".into(),
+            });
+        }
+        self.alive[i] = false;
+        self.free.push(i);
+        self.generation += 1;
+        Ok(())
+    }
+
+    /// Rebuilds the store with the live particles in the order `order` (slots of live particles,
+    /// each exactly once), dropping dead slots. Used to sort particles by cell for memory locality.
+    pub fn reorder(&mut self, order: &[usize]) -> Result<()> {
+        if order.len() != self.n_alive() {
+            return Err(SphError::InvalidParameter {
+                name: "order".into(),
+                value: order.len() as f64,
+                reason: format!("must list all {} live particles", self.n_alive()),
+            });
+        }
+        let mut seen = vec![false; self.len()];
+        for &i in order {
+            if !self.is_alive(i) || seen[i] {
+                return Err(SphError::InvalidParticle {
+                    index: i,
+                    reason: "reorder lists a dead or repeated slot".into(),
+                });
+            }
+            seen[i] = true;
+        }
+        fn gather<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
+            *v = order.iter().map(|&i| v[i].clone()).collect();
+        }
+        gather(&mut self.pos, order);
+        gather(&mut self.vel, order);
+        gather(&mut self.acc, order);
+        gather(&mut self.rho, order);
+        gather(&mut self.drho, order);
+        gather(&mut self.p, order);
+        gather(&mut self.mass, order);
+        gather(&mut self.h, order);
+        gather(&mut self.stress, order);
+        gather(&mut self.dstress, order);
+        gather(&mut self.status, order);
+        gather(&mut self.material, order);
+        gather(&mut self.init_pos, order);
+        gather(&mut self.fixed, order);
+        gather(&mut self.group, order);
+        gather(&mut self.id, order);
+        self.alive = vec![true; order.len()];
+        self.free.clear();
+        self.generation += 1;
+        Ok(())
+    }
+
+    /// Slot of the live particle with the given id, if any (linear scan).
+    pub fn slot_of_id(&self, id: u64) -> Option<usize> {
+        (0..self.len()).find(|&i| self.alive[i] && self.id[i] == id)
+    }
+
+    /// Largest smoothing length among live particles (0 if none).
+    pub fn max_h(&self) -> f64 {
+        self.alive_indices().map(|i| self.h[i]).fold(0.0, f64::max)
+    }
+}

@@ -1,0 +1,87 @@
+use serde::{Deserialize, Serialize};
+
+use crate::dim::Vector;
+use crate::error::{check_non_negative, check_positive, Result, SphError};
+
+/// Monaghan (1992) artificial viscosity `Π_ij = (−α c̄ μ_ij + β μ_ij²)/ρ̄` for approaching pairs,
+/// with `μ_ij = h̄ v_ij·r_ij / (r² + 0.01 h̄²)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ArtificialViscosity {
+    /// Linear coefficient α (shear and bulk dissipation, ~0.01–0.1 for water).
+    pub alpha: f64,
+    /// Quadratic coefficient β (against interpenetration in shocks; 0 for slow flows).
+    pub beta: f64,
+}
+
+/// Parameters of the WCSPH solver.
+///
+/// Defaults: no body force, CFL 0.25, viscous number 0.125, force number 0.25, no cap on dt,
+/// no artificial viscosity, no density diffusion, density band [0.5, 2] ρ0, sort every 25 steps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolverParams<const D: usize> {
+    /// Body force per unit mass (gravity, a driving pressure gradient).
+    pub body_force: Vector<D>,
+    /// Acoustic Courant number: `dt ≤ cfl · h / (c0 + |v|)`.
+    pub cfl: f64,
+    /// Viscous number: `dt ≤ viscous_cfl · h² / ν`.
+    pub viscous_cfl: f64,
+    /// Force number: `dt ≤ force_cfl · sqrt(h / |a|)`.
+    pub force_cfl: f64,
+    /// Upper bound on the time step.
+    pub max_dt: f64,
+    /// Monaghan artificial viscosity; `None` switches it off.
+    pub artificial_viscosity: Option<ArtificialViscosity>,
+    /// δ-SPH density diffusion coefficient (Molteni & Colagrossi 2009; δ ≈ 0.1); `None` switches
+    /// it off.
+    pub density_diffusion: Option<f64>,
+    /// Sane band for `ρ/ρ0`: a particle outside it stops the run with [`SphError::BlowUp`].
+    pub density_band: (f64, f64),
+    /// Sort the particle store by cell every this many steps (0: never).
+    pub sort_every: u64,
+}
+
+impl<const D: usize> Default for SolverParams<D> {
+    fn default() -> Self {
+        Self {
+            body_force: Vector::zeros(),
+            cfl: 0.25,
+            viscous_cfl: 0.125,
+            force_cfl: 0.25,
+            max_dt: f64::INFINITY,
+            artificial_viscosity: None,
+            density_diffusion: None,
+            density_band: (0.5, 2.0),
+            sort_every: 25,
+        }
+    }
+}
+
+impl<const D: usize> SolverParams<D> {
+    /// Checks every parameter, naming the first bad one.
+    pub fn validate(&self) -> Result<()> {
+        for (k, g) in self.body_force.iter().enumerate() {
+            if !g.is_finite() {
+                return Err(SphError::param(format!("body_force[{k}]"), *g, "must be finite"));
+            }
+        }
+        check_positive("cfl", self.cfl)?;
+        check_positive("viscous_cfl", self.viscous_cfl)?;
+        check_positive("force_cfl", self.force_cfl)?;
+        if self.max_dt.is_nan() || self.max_dt <= 0.0 {
+            return Err(SphError::param("max_dt", self.max_dt, "must be > 0 (may be infinite)"));
+        }
+        if let Some(av) = self.artificial_viscosity {
+            check_non_negative("artificial_viscosity.alpha", av.alpha)?;
+            check_non_negative("artificial_viscosity.beta", av.beta)?;
+        }
+        if let Some(d) = self.density_diffusion {
+            check_non_negative("density_diffusion", d)?;
+        }
+        let (lo, hi) = self.density_band;
+        check_positive("density_band.0", lo)?;
+        if !(hi > lo) {
+            return Err(SphError::param("density_band.1", hi, "must be greater than density_band.0"));
+        }
+        Ok(())
+    }
+}
