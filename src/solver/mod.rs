@@ -23,8 +23,9 @@
 //! the sorted order of its neighbour list, so results are bitwise identical for any thread count.
 
 mod params;
+mod rates;
 
-pub use params::{ArtificialViscosity, SolverParams};
+pub use params::{ArtificialViscosity, ParticleShifting, SolverParams};
 
 use std::time::{Duration, Instant};
 
@@ -294,7 +295,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         self.wrap_positions();
         self.search_neighbours()?;
         self.prescribe();
-        self.compute_rates();
+        self.forces();
         self.dt = self.compute_dt();
         self.check_sanity()?;
         Ok(())
@@ -369,6 +370,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         self.kick(0.5 * dt);
         self.time += 0.5 * dt;
         self.prescribe();
+        // Density and material state advance like positions, with the rates of the half-step
+        // velocity at the midpoint configuration: Störmer–Verlet for the acoustic (ρ, v) pair.
+        self.midpoint_rates(dt);
         self.drift(dt);
         self.time += 0.5 * dt;
         self.dt = dt;
@@ -386,7 +390,10 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         if self.neighbours.generation() != self.particles.generation() {
             self.search_neighbours()?;
         }
-        self.compute_rates();
+        if let Some(shift) = self.params.particle_shifting {
+            self.shift_particles(shift, dt);
+        }
+        self.forces();
         self.kick(0.5 * dt);
         self.prescribe();
         self.step += 1;
@@ -399,211 +406,83 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         Ok(())
     }
 
+    /// Velocity half kick of integrated particles.
     fn kick(&mut self, h: f64) {
+        let f = self.particles.fields();
+        let acc = &*f.acc;
+        f.vel.par_iter_mut().enumerate().for_each(|(i, v)| {
+            if f.alive[i] && !f.fixed[i] && f.status[i].is_integrated() {
+                *v += acc[i] * h;
+            }
+        });
+    }
+
+    /// Full drift of positions (dying particles included), density and material state.
+    fn drift(&mut self, dt: f64) {
+        let pb = self.periodic;
         let mat = &self.mat;
         let f = self.particles.fields();
-        let on = |i: usize| f.alive[i] && !f.fixed[i] && f.status[i].is_integrated();
-        let (acc, drho, dstress) = (&*f.acc, &*f.drho, &*f.dstress);
-        f.vel.par_iter_mut().zip(f.rho.par_iter_mut()).zip(f.stress.par_iter_mut()).enumerate().for_each(
-            |(i, ((v, r), s))| {
-                if on(i) {
-                    *v += acc[i] * h;
-                    *r += drho[i] * h;
+        let (vel, drho, dstress) = (&*f.vel, &*f.drho, &*f.dstress);
+        f.pos.par_iter_mut().zip(f.rho.par_iter_mut()).zip(f.stress.par_iter_mut()).enumerate().for_each(
+            |(i, ((x, r), s))| {
+                if !f.alive[i] || f.fixed[i] {
+                    return;
+                }
+                *x = pb.wrap(*x + vel[i] * dt);
+                if f.status[i].is_integrated() {
+                    *r += drho[i] * dt;
                     if mat[f.material[i]].has_state {
-                        *s += dstress[i] * h;
+                        *s += dstress[i] * dt;
                     }
                 }
             },
         );
     }
 
-    fn drift(&mut self, dt: f64) {
-        let pb = self.periodic;
-        let f = self.particles.fields();
-        let vel = &*f.vel;
-        f.pos.par_iter_mut().enumerate().for_each(|(i, x)| {
-            if f.alive[i] && !f.fixed[i] {
-                *x = pb.wrap(*x + vel[i] * dt);
-            }
-        });
-    }
-
-    /// Computes pressure, wall extrapolation, stresses, accelerations and density rates.
-    fn compute_rates(&mut self) {
-        let n = self.particles.len();
-        let support = self.kernel.support();
-        let g = self.params.body_force;
-        let pb = self.periodic;
-        let av = self.params.artificial_viscosity;
-        let delta = self.params.density_diffusion;
+    fn shift_particles(&mut self, s: ParticleShifting, dt: f64) {
         let kernel = &self.kernel;
-        let mat = &self.mat;
-        let materials = &self.materials;
+        let pb = self.periodic;
         let nl = &self.neighbours;
-        let f = self.particles.fields();
-        let (pos, vel, mass, h, status, material, alive, fixed) =
-            (&*f.pos, &*f.vel, f.mass, f.h, f.status, f.material, f.alive, f.fixed);
-
-        // Equation of state for integrated particles; dying keep their frozen pressure.
-        f.p.par_iter_mut().zip(f.rho.par_iter()).enumerate().for_each(|(i, (pi, &ri))| {
-            if alive[i] && status[i].is_integrated() {
-                *pi = materials[material[i]].pressure(ri);
-            }
-        });
-
-        // Wall dummy particles (Adami et al. 2012). Walls read only fluid neighbours, so the
-        // values are computed into scratch first and applied afterwards.
-        let vel_seen = &mut self.vel_seen;
-        let wall = &mut self.wall_scratch;
-        vel_seen.resize(n, Vector::zeros());
-        wall.resize(n, (0.0, 0.0));
-        {
-            let (pr, rho) = (&*f.p, &*f.rho);
-            vel_seen.par_iter_mut().zip(wall.par_iter_mut()).enumerate().for_each(|(i, (vs, wl))| {
-                *vs = vel[i];
-                if !alive[i] || status[i] != LifeStatus::Wall {
-                    return;
-                }
-                let (mut sw, mut spw, mut sv) = (0.0, 0.0, Vector::<D>::zeros());
-                for &j in nl.of(i) {
-                    let j = j as usize;
-                    if !status[j].is_fluid_like() {
-                        continue;
-                    }
-                    let r = pb.min_image(pos[i] - pos[j]);
-                    let w = kernel.w(r.norm(), 0.5 * (h[i] + h[j]));
-                    sw += w;
-                    spw += (pr[j] + rho[j] * g.dot(&r)) * w;
-                    sv += vel[j] * w;
-                }
-                *wl = if sw > 0.0 {
-                    let pw = spw / sw;
-                    *vs = vel[i] * 2.0 - sv / sw;
-                    (pw, materials[material[i]].density(pw))
-                } else {
-                    (0.0, mat[material[i]].rho0)
-                };
-            });
-        }
-        f.p.par_iter_mut().zip(f.rho.par_iter_mut()).enumerate().for_each(|(i, (pi, ri))| {
-            if alive[i] && status[i] == LifeStatus::Wall {
-                (*pi, *ri) = wall[i];
-            }
-        });
-        let (pr, rho) = (&*f.p, &*f.rho);
-        let vs = &*vel_seen;
-
-        // Velocity gradient L = ∇v (Eqs. 7–8, 11) and extra stress where a material asks for it.
-        let tau = &mut self.tau;
-        tau.clear();
-        tau.resize(n, Tensor::zeros());
-        let any_grad = mat.iter().any(|m| m.needs_grad);
-        {
-            let state = &*f.stress;
-            tau.par_iter_mut().zip(f.dstress.par_iter_mut()).enumerate().for_each(|(i, (t, ds))| {
-                *ds = Tensor::zeros();
-                if !alive[i] || status[i].is_marker() {
-                    return;
-                }
-                if status[i] == LifeStatus::Dying {
-                    // Frozen: keep the stress it had when it started dying.
-                    *t = state[i];
-                    return;
-                }
-                let m = &mat[material[i]];
-                if !m.needs_grad {
-                    return;
-                }
-                let mut l = Tensor::<D>::zeros();
-                for &j in nl.of(i) {
-                    let j = j as usize;
-                    if status[j].is_marker() {
-                        continue;
-                    }
-                    let r = pb.min_image(pos[i] - pos[j]);
-                    let gw = kernel.grad_w(&r, r.norm(), 0.5 * (h[i] + h[j]));
-                    l += (vs[j] - vs[i]) * gw.transpose() * (mass[j] / rho[j]);
-                }
-                let mi = &materials[material[i]];
-                *t = mi.extra_stress(&l, &state[i]);
-                if m.has_state && !fixed[i] {
-                    *ds = mi.state_rate(&l, &state[i]);
-                }
-            });
-        }
-        if any_grad {
-            // Stateless materials keep their latest extra stress in the state slot, for output
-            // and so that it can be frozen when a particle starts dying.
-            f.stress.par_iter_mut().enumerate().for_each(|(i, s)| {
-                if alive[i]
-                    && status[i] != LifeStatus::Dying
-                    && !mat[material[i]].has_state
-                    && mat[material[i]].needs_grad
-                {
-                    *s = tau[i];
-                }
-            });
-        }
-        let tau = &*tau;
-
-        // Momentum and continuity.
-        f.acc.par_iter_mut().zip(f.drho.par_iter_mut()).enumerate().for_each(|(i, (acc, drho_i))| {
-            *acc = Vector::zeros();
-            *drho_i = 0.0;
-            if !alive[i] || !status[i].is_integrated() || fixed[i] {
+        let shifts = &mut self.vel_seen;
+        let p = &self.particles;
+        let (pos, vel, rho, mass, h, status, alive, fixed) =
+            (p.pos(), p.vel(), p.rho(), p.mass(), p.h(), p.status(), p.alive(), p.fixed());
+        shifts.resize(p.len(), Vector::zeros());
+        let u_max = (0..p.len())
+            .into_par_iter()
+            .filter(|&i| alive[i] && !fixed[i] && status[i].is_integrated())
+            .map(|i| vel[i].norm())
+            .reduce(|| 0.0, f64::max);
+        shifts.par_iter_mut().enumerate().for_each(|(i, dr)| {
+            *dr = Vector::zeros();
+            if !alive[i] || fixed[i] || status[i] != LifeStatus::Adult {
                 return;
             }
-            let mi = &mat[material[i]];
-            let (ri, vi) = (rho[i], vs[i]);
-            let si = tau[i] / (ri * ri);
-            let pi_r = pr[i] / (ri * ri);
-            let mut a = g;
-            let mut drho = 0.0;
+            let dx = (mass[i] / rho[i]).powf(1.0 / D as f64);
+            let w_ref = kernel.w(dx, h[i]);
+            let mut grad_c = Vector::<D>::zeros();
             for &j in nl.of(i) {
                 let j = j as usize;
                 if status[j].is_marker() {
                     continue;
                 }
                 let r = pb.min_image(pos[i] - pos[j]);
-                let r2 = r.norm_squared();
+                let d = r.norm();
                 let hb = 0.5 * (h[i] + h[j]);
-                let rc = support * hb;
-                if r2 >= rc * rc || r2 == 0.0 {
-                    continue;
-                }
-                let d = r2.sqrt();
-                let gw = r * (kernel.dw_dr(d, hb) / d);
-                let (mj, rj) = (mass[j], rho[j]);
-                let mjm = &mat[material[j]];
-                let vij = vi - vs[j];
-                // Total stress σ = −pI + S, symmetric form.
-                let sj = tau[j] / (rj * rj);
-                a += ((si + sj) * gw - gw * (pi_r + pr[j] / (rj * rj))) * mj;
-                let eta2 = 0.01 * hb * hb;
-                let mu_sum = mi.mu + mjm.mu;
-                if mu_sum > 0.0 {
-                    a += vij * (mj * mu_sum / (ri * rj) * r.dot(&gw) / (r2 + eta2));
-                }
-                if let Some(av) = av {
-                    let vr = vij.dot(&r);
-                    if vr < 0.0 {
-                        let mu_ij = hb * vr / (r2 + eta2);
-                        let cbar = 0.5 * (mi.c0 + mjm.c0);
-                        let pi_ij = (-av.alpha * cbar * mu_ij + av.beta * mu_ij * mu_ij) / (0.5 * (ri + rj));
-                        a -= gw * (mj * pi_ij);
-                    }
-                }
-                // Continuity with the neighbour's true velocity (zero for a fixed wall).
-                drho += mj * (vel[i] - vel[j]).dot(&gw);
-                if let Some(delta) = delta {
-                    if status[j].is_fluid_like() {
-                        drho += delta * hb * mi.c0 * 2.0 * (rj - ri) * (-r.dot(&gw)) / (r2 + eta2) * mj / rj;
-                    }
-                }
+                let w = kernel.w(d, hb);
+                let clump = 1.0 + s.r * (w / w_ref).powi(s.n);
+                grad_c += kernel.grad_w(&r, d, hb) * (clump * mass[j] / rho[j]);
             }
-            *acc = a;
-            *drho_i = drho;
+            let mut d = grad_c * (-s.a * h[i] * u_max * dt);
+            let cap = s.max_shift * h[i];
+            if d.norm() > cap {
+                d *= cap / d.norm();
+            }
+            *dr = d;
         });
+        let shifts = &*shifts;
+        let f = self.particles.fields();
+        f.pos.par_iter_mut().enumerate().for_each(|(i, x)| *x = pb.wrap(*x + shifts[i]));
     }
 
     fn compute_dt(&self) -> f64 {

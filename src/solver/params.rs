@@ -13,10 +13,35 @@ pub struct ArtificialViscosity {
     pub beta: f64,
 }
 
+/// Fickian particle shifting (Lind et al. 2012, with the anti-clumping term of Skillen et al.
+/// 2013): after each drift, adults move by `δr_i = −A h U dt Σ_j V_j (1 + R (W_ij/W(Δx_i))^n) ∇_i W_ij`,
+/// with `Δx_i = (m_i/ρ_i)^{1/D}`. As in δ⁺-SPH (Sun et al. 2017) the velocity scale `U` is the
+/// largest particle speed, not the local one, so that particles are also kept regular at
+/// stagnation points, where the flow stretches the distribution most and the local speed is nil.
+/// Not for free surfaces, where it would push particles out.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ParticleShifting {
+    /// Diffusion coefficient A. With `dt = CFL h/c0`, A = 4 is the δ⁺-SPH strength
+    /// `CFL·Ma·(2h)²` of Sun et al. (2017).
+    pub a: f64,
+    /// Anti-clumping coefficient R (0.2).
+    pub r: f64,
+    /// Anti-clumping exponent n (4).
+    pub n: i32,
+    /// Cap on |δr| per step, in units of h (keeps neighbour lists valid).
+    pub max_shift: f64,
+}
+
+impl Default for ParticleShifting {
+    fn default() -> Self {
+        Self { a: 4.0, r: 0.2, n: 4, max_shift: 0.05 }
+    }
+}
+
 /// Parameters of the WCSPH solver.
 ///
 /// Defaults: no body force, CFL 0.25, viscous number 0.125, force number 0.25, no cap on dt,
-/// no artificial viscosity, no density diffusion, density band [0.5, 2] ρ0, sort every 25 steps.
+/// no artificial viscosity, no density diffusion, no particle shifting, density band [0.5, 2] ρ0, sort every 25 steps.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SolverParams<const D: usize> {
     /// Body force per unit mass (gravity, a driving pressure gradient).
@@ -34,6 +59,8 @@ pub struct SolverParams<const D: usize> {
     /// δ-SPH density diffusion coefficient (Molteni & Colagrossi 2009; δ ≈ 0.1); `None` switches
     /// it off.
     pub density_diffusion: Option<f64>,
+    /// Particle shifting; `None` switches it off.
+    pub particle_shifting: Option<ParticleShifting>,
     /// Sane band for `ρ/ρ0`: a particle outside it stops the run with [`SphError::BlowUp`].
     pub density_band: (f64, f64),
     /// Sort the particle store by cell every this many steps (0: never).
@@ -50,6 +77,7 @@ impl<const D: usize> Default for SolverParams<D> {
             max_dt: f64::INFINITY,
             artificial_viscosity: None,
             density_diffusion: None,
+            particle_shifting: None,
             density_band: (0.5, 2.0),
             sort_every: 25,
         }
@@ -76,6 +104,11 @@ impl<const D: usize> SolverParams<D> {
         }
         if let Some(d) = self.density_diffusion {
             check_non_negative("density_diffusion", d)?;
+        }
+        if let Some(s) = self.particle_shifting {
+            check_non_negative("particle_shifting.a", s.a)?;
+            check_non_negative("particle_shifting.r", s.r)?;
+            check_positive("particle_shifting.max_shift", s.max_shift)?;
         }
         let (lo, hi) = self.density_band;
         check_positive("density_band.0", lo)?;

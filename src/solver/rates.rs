@@ -1,0 +1,257 @@
+//! The two SPH passes of a step: midpoint rates (continuity, δ-SPH, material state) and forces
+//! (equation of state, wall extrapolation, stress, momentum).
+
+use rayon::prelude::*;
+
+use super::{MatInfo, Simulation};
+use crate::boundary::PeriodicBox;
+use crate::dim::{Tensor, Vector};
+use crate::kernel::Kernel;
+use crate::neighbour::NeighbourList;
+use crate::status::LifeStatus;
+
+/// SPH velocity gradient `L = ∇v = Σ_j V_j (v_j − v_i) ⊗ ∇_i W_ij` (Eqs. 7–8, 11 of the reference
+/// paper), with separations shifted by `offset · (v_i − v_j)` (the midpoint configuration).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn velocity_gradient<const D: usize, K: Kernel<D>>(
+    i: usize,
+    kernel: &K,
+    nl: &NeighbourList,
+    pb: &PeriodicBox<D>,
+    pos: &[Vector<D>],
+    vel: &[Vector<D>],
+    seen: &[Vector<D>],
+    rho: &[f64],
+    mass: &[f64],
+    h: &[f64],
+    status: &[LifeStatus],
+    offset: f64,
+) -> Tensor<D> {
+    let mut l = Tensor::<D>::zeros();
+    for &j in nl.of(i) {
+        let j = j as usize;
+        if status[j].is_marker() {
+            continue;
+        }
+        let r = pb.min_image(pos[i] - pos[j] + (vel[i] - vel[j]) * offset);
+        let gw = kernel.grad_w(&r, r.norm(), 0.5 * (h[i] + h[j]));
+        l += (seen[j] - seen[i]) * gw.transpose() * (mass[j] / rho[j]);
+    }
+    l
+}
+
+impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
+    /// Density rate (continuity + δ-SPH) and material-state rate from the half-step velocities at
+    /// the midpoint configuration `x + dt/2 · v`, using the neighbour lists of the step start.
+    pub(super) fn midpoint_rates(&mut self, dt: f64) {
+        let offset = 0.5 * dt;
+        let n = self.particles.len();
+        let support = self.kernel.support();
+        let pb = self.periodic;
+        let delta = self.params.density_diffusion;
+        let kernel = &self.kernel;
+        let mat: &[MatInfo] = &self.mat;
+        let materials = &self.materials;
+        let nl = &self.neighbours;
+        let any_state = mat.iter().any(|m| m.has_state);
+        let f = self.particles.fields();
+        let (pos, vel, rho, mass, h, status, material, alive, fixed, state) =
+            (&*f.pos, &*f.vel, &*f.rho, f.mass, f.h, f.status, f.material, f.alive, f.fixed, &*f.stress);
+        // Velocity seen by neighbours: walls keep their dummy velocity from the last force pass.
+        let seen = &mut self.vel_seen;
+        seen.resize(n, Vector::zeros());
+        seen.par_iter_mut().enumerate().for_each(|(i, s)| {
+            if status[i] != LifeStatus::Wall {
+                *s = vel[i];
+            }
+        });
+        let seen = &*seen;
+        f.drho.par_iter_mut().zip(f.dstress.par_iter_mut()).enumerate().for_each(|(i, (dr, ds))| {
+            *dr = 0.0;
+            *ds = Tensor::zeros();
+            if !alive[i] || fixed[i] || !status[i].is_integrated() {
+                return;
+            }
+            let mi = &mat[material[i]];
+            let ri = rho[i];
+            let mut drho = 0.0;
+            for &j in nl.of(i) {
+                let j = j as usize;
+                if status[j].is_marker() {
+                    continue;
+                }
+                let r = pb.min_image(pos[i] - pos[j] + (vel[i] - vel[j]) * offset);
+                let r2 = r.norm_squared();
+                let hb = 0.5 * (h[i] + h[j]);
+                let rc = support * hb;
+                if r2 >= rc * rc || r2 == 0.0 {
+                    continue;
+                }
+                let d = r2.sqrt();
+                let gw = r * (kernel.dw_dr(d, hb) / d);
+                let (mj, rj) = (mass[j], rho[j]);
+                // Continuity with the neighbour's true velocity (zero for a fixed wall).
+                drho += mj * (vel[i] - vel[j]).dot(&gw);
+                if let Some(delta) = delta {
+                    if status[j].is_fluid_like() {
+                        drho += delta * hb * mi.c0 * 2.0 * (rj - ri) * (-r.dot(&gw)) / (r2 + 0.01 * hb * hb) * mj / rj;
+                    }
+                }
+            }
+            *dr = drho;
+            if any_state && mi.has_state {
+                let l = velocity_gradient(i, kernel, nl, &pb, pos, vel, seen, rho, mass, h, status, offset);
+                *ds = materials[material[i]].state_rate(&l, &state[i]);
+            }
+        });
+    }
+
+    /// Pressure (equation of state), wall dummy values (Adami et al. 2012), extra stress and
+    /// accelerations at the current configuration.
+    pub(super) fn forces(&mut self) {
+        let n = self.particles.len();
+        let support = self.kernel.support();
+        let g = self.params.body_force;
+        let pb = self.periodic;
+        let av = self.params.artificial_viscosity;
+        let kernel = &self.kernel;
+        let mat: &[MatInfo] = &self.mat;
+        let materials = &self.materials;
+        let nl = &self.neighbours;
+        let f = self.particles.fields();
+        let (pos, vel, mass, h, status, material, alive, fixed) =
+            (&*f.pos, &*f.vel, f.mass, f.h, f.status, f.material, f.alive, f.fixed);
+
+        // Equation of state for integrated particles; dying keep their frozen pressure.
+        f.p.par_iter_mut().zip(f.rho.par_iter()).enumerate().for_each(|(i, (pi, &ri))| {
+            if alive[i] && status[i].is_integrated() {
+                *pi = materials[material[i]].pressure(ri);
+            }
+        });
+
+        // Wall dummy particles read only fluid neighbours: compute into scratch, then apply.
+        let seen = &mut self.vel_seen;
+        let wall = &mut self.wall_scratch;
+        seen.resize(n, Vector::zeros());
+        wall.resize(n, (0.0, 0.0));
+        {
+            let (pr, rho) = (&*f.p, &*f.rho);
+            seen.par_iter_mut().zip(wall.par_iter_mut()).enumerate().for_each(|(i, (vs, wl))| {
+                *vs = vel[i];
+                if !alive[i] || status[i] != LifeStatus::Wall {
+                    return;
+                }
+                let (mut sw, mut spw, mut sv) = (0.0, 0.0, Vector::<D>::zeros());
+                for &j in nl.of(i) {
+                    let j = j as usize;
+                    if !status[j].is_fluid_like() {
+                        continue;
+                    }
+                    let r = pb.min_image(pos[i] - pos[j]);
+                    let w = kernel.w(r.norm(), 0.5 * (h[i] + h[j]));
+                    sw += w;
+                    spw += (pr[j] + rho[j] * g.dot(&r)) * w;
+                    sv += vel[j] * w;
+                }
+                *wl = if sw > 0.0 {
+                    let pw = spw / sw;
+                    *vs = vel[i] * 2.0 - sv / sw;
+                    (pw, materials[material[i]].density(pw))
+                } else {
+                    (0.0, mat[material[i]].rho0)
+                };
+            });
+        }
+        f.p.par_iter_mut().zip(f.rho.par_iter_mut()).enumerate().for_each(|(i, (pi, ri))| {
+            if alive[i] && status[i] == LifeStatus::Wall {
+                (*pi, *ri) = wall[i];
+            }
+        });
+        let (pr, rho) = (&*f.p, &*f.rho);
+        let seen = &*seen;
+
+        // Extra stress S of σ = −pI + S where a material has one.
+        let tau = &mut self.tau;
+        tau.resize(n, Tensor::zeros());
+        let any_grad = mat.iter().any(|m| m.needs_grad);
+        {
+            let state = &*f.stress;
+            tau.par_iter_mut().enumerate().for_each(|(i, t)| {
+                *t = Tensor::zeros();
+                if !alive[i] || status[i].is_marker() {
+                    return;
+                }
+                if status[i] == LifeStatus::Dying {
+                    // Frozen: keep the stress it had when it started dying.
+                    *t = state[i];
+                    return;
+                }
+                if !mat[material[i]].needs_grad {
+                    return;
+                }
+                let l = velocity_gradient(i, kernel, nl, &pb, pos, vel, seen, rho, mass, h, status, 0.0);
+                *t = materials[material[i]].extra_stress(&l, &state[i]);
+            });
+        }
+        if any_grad {
+            // Stateless materials keep their latest extra stress in the state slot, for output
+            // and so that it can be frozen when a particle starts dying.
+            f.stress.par_iter_mut().enumerate().for_each(|(i, s)| {
+                let m = &mat[material[i]];
+                if alive[i] && status[i] != LifeStatus::Dying && !m.has_state && m.needs_grad {
+                    *s = tau[i];
+                }
+            });
+        }
+        let tau = &*tau;
+
+        // Momentum: Σ m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij I)·∇_i W_ij + Morris viscosity + g.
+        f.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
+            *acc = Vector::zeros();
+            if !alive[i] || !status[i].is_integrated() || fixed[i] {
+                return;
+            }
+            let mi = &mat[material[i]];
+            let (ri, vi) = (rho[i], seen[i]);
+            let si = tau[i] / (ri * ri);
+            let pi_r = pr[i] / (ri * ri);
+            let mut a = g;
+            for &j in nl.of(i) {
+                let j = j as usize;
+                if status[j].is_marker() {
+                    continue;
+                }
+                let r = pb.min_image(pos[i] - pos[j]);
+                let r2 = r.norm_squared();
+                let hb = 0.5 * (h[i] + h[j]);
+                let rc = support * hb;
+                if r2 >= rc * rc || r2 == 0.0 {
+                    continue;
+                }
+                let d = r2.sqrt();
+                let gw = r * (kernel.dw_dr(d, hb) / d);
+                let (mj, rj) = (mass[j], rho[j]);
+                let mjm = &mat[material[j]];
+                let vij = vi - seen[j];
+                let sj = tau[j] / (rj * rj);
+                a += ((si + sj) * gw - gw * (pi_r + pr[j] / (rj * rj))) * mj;
+                let eta2 = 0.01 * hb * hb;
+                let mu_sum = mi.mu + mjm.mu;
+                if mu_sum > 0.0 {
+                    a += vij * (mj * mu_sum / (ri * rj) * r.dot(&gw) / (r2 + eta2));
+                }
+                if let Some(av) = av {
+                    let vr = vij.dot(&r);
+                    if vr < 0.0 {
+                        let mu_ij = hb * vr / (r2 + eta2);
+                        let cbar = 0.5 * (mi.c0 + mjm.c0);
+                        let pi_ij = (-av.alpha * cbar * mu_ij + av.beta * mu_ij * mu_ij) / (0.5 * (ri + rj));
+                        a -= gw * (mj * pi_ij);
+                    }
+                }
+            }
+            *acc = a;
+        });
+    }
+}

@@ -1,0 +1,69 @@
+//! A standing acoustic wave in a periodic box: density `ρ0(1 + ε cos(2πx/L))` at rest oscillates
+//! with period `L/c0`, and the total energy (kinetic + elastic `½ c0² (δρ)²/ρ0` per volume) is
+//! conserved without viscosity. Run in 1D, 2D and 3D with the same generic code.
+
+use std::f64::consts::PI;
+
+use sphkit::geometry::lattice;
+use sphkit::{Kernel, ParticleInit, Particles, Simulation, SimulationBuilder, SolverParams, Vector};
+use sphkit_boundaries::Periodic;
+use sphkit_kernels::QuinticSpline;
+use sphkit_materials::NewtonianFluid;
+
+const EPS: f64 = 1e-3;
+
+fn build<const D: usize>(n: [usize; 3]) -> Simulation<D, QuinticSpline> {
+    let dx = 1.0 / n[0] as f64;
+    let mut hi = Vector::<D>::repeat(n[1] as f64 * dx);
+    hi[0] = 1.0;
+    let pts = lattice(Vector::<D>::zeros(), hi, dx);
+    let inits = pts.into_iter().map(|x| {
+        let rho = 1.0 + EPS * (2.0 * PI * x[0]).cos();
+        ParticleInit::new(x, dx.powi(D as i32), rho, dx)
+    });
+    SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
+        .material(NewtonianFluid::new(1.0, 1.0, 0.0).unwrap())
+        .boundary(Periodic::all(Vector::<D>::zeros(), hi).unwrap())
+        .params(SolverParams { cfl: 0.2, ..Default::default() })
+        .build()
+        .unwrap()
+}
+
+/// Cosine amplitude of the density perturbation.
+fn amplitude<const D: usize, K: Kernel<D>>(sim: &Simulation<D, K>) -> f64 {
+    let p = sim.particles();
+    let (mut num, mut den) = (0.0, 0.0);
+    for i in p.alive_indices() {
+        let c = (2.0 * PI * p.pos()[i][0]).cos();
+        num += (p.rho()[i] - 1.0) * c;
+        den += c * c;
+    }
+    num / den / EPS
+}
+
+fn check<const D: usize>(n: [usize; 3]) {
+    let mut sim = build::<D>(n);
+    // Half a period: the density pattern inverts; a full period: it returns.
+    sim.run_until(0.5).unwrap();
+    let half = amplitude(&sim);
+    sim.run_until(1.0).unwrap();
+    let full = amplitude(&sim);
+    println!("D={D}: amplitude after half period {half:.4} (exact −1), after a period {full:.4} (exact 1)");
+    assert!((half + 1.0).abs() < 0.05, "D={D}: half-period amplitude {half}");
+    assert!((full - 1.0).abs() < 0.05, "D={D}: full-period amplitude {full}");
+}
+
+#[test]
+fn standing_wave_1d() {
+    check::<1>([100, 1, 1]);
+}
+
+#[test]
+fn standing_wave_2d() {
+    check::<2>([50, 8, 1]);
+}
+
+#[test]
+fn standing_wave_3d() {
+    check::<3>([30, 7, 7]);
+}

@@ -1,0 +1,135 @@
+//! The cell list and the k-d tree return exactly the brute-force neighbour sets, on random and
+//! lattice particle sets, in 1D, 2D and 3D, with varied h, with and without periodic axes.
+
+use sphkit::geometry::lattice;
+use sphkit::{
+    BruteForce, CellList, KdTreeSearch, NeighbourList, NeighbourSearch, ParticleInit, Particles, PeriodicBox, Vector,
+};
+
+/// Small deterministic generator (xorshift), so the test needs no extra dependency.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn random_set<const D: usize>(n: usize, box_len: f64, h_range: (f64, f64), seed: u64) -> Particles<D> {
+    let mut rng = Rng(seed);
+    let inits: Vec<_> = (0..n)
+        .map(|_| {
+            let x = Vector::<D>::from_fn(|_, _| box_len * rng.next());
+            let h = h_range.0 + (h_range.1 - h_range.0) * rng.next();
+            ParticleInit::new(x, 1.0, 1.0, h)
+        })
+        .collect();
+    Particles::from_inits(inits).unwrap()
+}
+
+fn lattice_set<const D: usize>(box_len: f64, dx: f64, h: f64) -> Particles<D> {
+    let pts = lattice(Vector::<D>::zeros(), Vector::<D>::repeat(box_len), dx);
+    Particles::from_inits(pts.into_iter().map(|x| ParticleInit::new(x, 1.0, 1.0, h))).unwrap()
+}
+
+fn lists<const D: usize>(
+    s: &mut dyn NeighbourSearch<D>,
+    p: &Particles<D>,
+    support: f64,
+    pb: &PeriodicBox<D>,
+) -> NeighbourList {
+    let mut out = NeighbourList::new();
+    s.search(p, support, pb, &mut out).unwrap();
+    out
+}
+
+fn check_all<const D: usize>(p: &Particles<D>, support: f64, pb: &PeriodicBox<D>, label: &str) {
+    let reference = lists(&mut BruteForce, p, support, pb);
+    assert!(reference.total_pairs() > 0, "{label}: no pairs at all");
+    let mut cell = CellList::<D>::new();
+    let mut kd = KdTreeSearch::new();
+    for (name, got) in [("cell list", lists(&mut cell, p, support, pb)), ("kd tree", lists(&mut kd, p, support, pb))] {
+        for i in 0..p.len() {
+            assert_eq!(got.of(i), reference.of(i), "{label}: {name} differs from brute force for particle {i}");
+        }
+    }
+}
+
+fn periodic_box<const D: usize>(len: f64, axes: [bool; D]) -> PeriodicBox<D> {
+    PeriodicBox { min: Vector::zeros(), max: Vector::repeat(len), axes }
+}
+
+fn run_dim<const D: usize>() {
+    let none = PeriodicBox::<D>::none();
+    let all = periodic_box::<D>(1.0, [true; D]);
+    let mut first = [false; D];
+    first[0] = true;
+    let first = periodic_box::<D>(1.0, first);
+    let n = [0, 200, 600, 1500][D];
+    for (seed, pb, label) in
+        [(1, none, "random, open"), (2, all, "random, all periodic"), (3, first, "random, axis 0 periodic")]
+    {
+        let p = random_set::<D>(n, 1.0, (0.02, 0.12), seed);
+        check_all(&p, 2.0, &pb, &format!("D={D} {label}"));
+    }
+    // Lattices: many pairs exactly at lattice distances, where a sloppy cut-off would differ.
+    let dx = [0.0, 0.02, 0.05, 0.1][D];
+    for (pb, label) in [(none, "lattice, open"), (all, "lattice, all periodic"), (first, "lattice, axis 0 periodic")] {
+        let p = lattice_set::<D>(1.0, dx, 1.3 * dx);
+        check_all(&p, 2.0, &pb, &format!("D={D} {label}"));
+        check_all(&p, 3.0, &pb, &format!("D={D} {label}, support 3"));
+    }
+}
+
+#[test]
+fn matches_brute_force_1d() {
+    run_dim::<1>();
+}
+
+#[test]
+fn matches_brute_force_2d() {
+    run_dim::<2>();
+}
+
+#[test]
+fn matches_brute_force_3d() {
+    run_dim::<3>();
+}
+
+#[test]
+fn skips_deleted_particles_and_reused_slots() {
+    let mut p = random_set::<2>(300, 1.0, (0.03, 0.06), 9);
+    for i in (0..300).step_by(3) {
+        p.delete(i).unwrap();
+    }
+    check_all(&p, 2.0, &PeriodicBox::none(), "after deletions");
+    p.spawn(ParticleInit::new(Vector::<2>::new(0.5, 0.5), 1.0, 1.0, 0.05)).unwrap();
+    check_all(&p, 2.0, &PeriodicBox::none(), "after a spawn into a reused slot");
+}
+
+#[test]
+fn sparse_domain_uses_little_memory_and_stays_exact() {
+    // Two clusters far apart: the dense grid would need ~10^12 cells.
+    let mut inits = Vec::new();
+    let mut rng = Rng(5);
+    for c in [0.0, 1e4] {
+        for _ in 0..200 {
+            inits.push(ParticleInit::new(Vector::<3>::from_fn(|_, _| c + 0.3 * rng.next()), 1.0, 1.0, 0.05));
+        }
+    }
+    let p = Particles::from_inits(inits).unwrap();
+    check_all(&p, 2.0, &PeriodicBox::none(), "sparse");
+}
+
+#[test]
+fn too_small_periodic_box_is_an_error() {
+    let p = lattice_set::<2>(1.0, 0.1, 0.4);
+    let pb = periodic_box::<2>(1.0, [true, true]);
+    let mut out = NeighbourList::new();
+    for s in [&mut CellList::<2>::new() as &mut dyn NeighbourSearch<2>, &mut KdTreeSearch::new(), &mut BruteForce] {
+        let err = s.search(&p, 2.0, &pb, &mut out).unwrap_err();
+        assert!(err.to_string().contains("twice the interaction radius"), "{err}");
+    }
+}
