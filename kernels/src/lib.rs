@@ -166,10 +166,10 @@ impl<const D: usize> Kernel<D> for WendlandC2 {
             return 0.0;
         }
         let t = 1.0 - 0.5 * q;
-        // d/dq of t³(1.5q+1) = −1.5 t² (1.5q+1) + 1.5 t³ = −3.75 q t²;
+        // d/dq of t³(1.5q+1) = −1.5 t² (1.5q+1) + 1.5 t³ = −3 q t²;
         // d/dq of t⁴(2q+1) = −2 t³ (2q+1) + 2 t⁴ = −5 q t³.
         match D {
-            1 => 5.0 / (8.0 * h * h) * (-3.75 * q * t * t),
+            1 => 5.0 / (8.0 * h * h) * (-3.0 * q * t * t),
             2 => 7.0 / (4.0 * PI * h * h * h) * (-5.0 * q * t * t * t),
             _ => 21.0 / (16.0 * PI * h * h * h * h) * (-5.0 * q * t * t * t),
         }
@@ -179,9 +179,12 @@ impl<const D: usize> Kernel<D> for WendlandC2 {
 /// erf(3), for the normalisation of the truncated Gaussian.
 const ERF3: f64 = 0.999_977_909_503_001_4;
 
-/// Gaussian truncated at 3h and shifted to reach zero there (so W is continuous):
-/// `W = σ/h^D (exp(−q²) − exp(−9))` for q < 3, with σ fixed by `∫ W dV = 1` over the truncated
-/// support (σ ≈ 1/√π, 1/π, 1/π^{3/2} up to the truncation correction).
+/// Gaussian truncated at 3h and corrected so that both W and ∂W/∂r reach zero there:
+/// `W = σ/h^D (exp(−q²) − exp(−9)(10 − q²))` for q < 3, with σ fixed by `∫ W dV = 1` over the
+/// truncated support (σ ≈ 1/√π, 1/π, 1/π^{3/2} up to the truncation correction).
+///
+/// Without the correction the derivative would jump at the cut-off and lattice neighbours
+/// exactly at 3h would make `Σ V ∇W` depend on rounding.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct TruncatedGaussian;
 
@@ -189,12 +192,12 @@ impl TruncatedGaussian {
     fn sigma<const D: usize>() -> f64 {
         let e9 = (-9.0f64).exp();
         let mass = match D {
-            // ∫_{−3}^{3} (e^{−q²} − e^{−9}) dq
-            1 => PI.sqrt() * ERF3 - 6.0 * e9,
-            // 2π ∫_0^3 (e^{−q²} − e^{−9}) q dq
-            2 => PI * (1.0 - e9) - 9.0 * PI * e9,
-            // 4π ∫_0^3 (e^{−q²} − e^{−9}) q² dq
-            _ => PI.powf(1.5) * ERF3 - 6.0 * PI * e9 - 36.0 * PI * e9,
+            // ∫_{−3}^{3} (e^{−q²} − e^{−9}(10 − q²)) dq
+            1 => PI.sqrt() * ERF3 - 42.0 * e9,
+            // 2π ∫_0^3 (e^{−q²} − e^{−9}(10 − q²)) q dq
+            2 => PI * (1.0 - e9) - 49.5 * PI * e9,
+            // 4π ∫_0^3 (e^{−q²} − e^{−9}(10 − q²)) q² dq
+            _ => PI.powf(1.5) * ERF3 - 6.0 * PI * e9 - 165.6 * PI * e9,
         };
         1.0 / mass
     }
@@ -211,7 +214,7 @@ impl<const D: usize> Kernel<D> for TruncatedGaussian {
         if q >= 3.0 {
             return 0.0;
         }
-        Self::sigma::<D>() / hpow::<D>(h) * ((-q * q).exp() - (-9.0f64).exp())
+        Self::sigma::<D>() / hpow::<D>(h) * ((-q * q).exp() - (-9.0f64).exp() * (10.0 - q * q))
     }
 
     #[inline]
@@ -220,7 +223,7 @@ impl<const D: usize> Kernel<D> for TruncatedGaussian {
         if q >= 3.0 {
             return 0.0;
         }
-        Self::sigma::<D>() / (hpow::<D>(h) * h) * (-2.0 * q * (-q * q).exp())
+        Self::sigma::<D>() / (hpow::<D>(h) * h) * (2.0 * q * ((-9.0f64).exp() - (-q * q).exp()))
     }
 }
 
