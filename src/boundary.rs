@@ -143,3 +143,36 @@ pub trait Boundary<const D: usize>: Send + Sync {
     /// prescribed (new-borns of an inlet, a moving wall, …).
     fn prescribe(&mut self, _particles: &mut Particles<D>, _time: f64) {}
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_and_minimum_image_on_chosen_axes() {
+        let pb = PeriodicBox::<3> {
+            min: Vector::<3>::new(0.0, -1.0, 0.0),
+            max: Vector::<3>::new(2.0, 1.0, 0.0),
+            axes: [true, true, false],
+        };
+        let x = pb.wrap(Vector::<3>::new(2.5, -1.25, 7.0));
+        assert!((x - Vector::<3>::new(0.5, 0.75, 7.0)).norm() < 1e-12);
+        let d = pb.min_image(Vector::<3>::new(1.9, -1.5, 5.0));
+        assert!((d - Vector::<3>::new(-0.1, 0.5, 5.0)).norm() < 1e-12);
+        // Exactly on the upper face wraps to the lower one.
+        assert_eq!(pb.wrap(Vector::<3>::new(2.0, 0.0, 0.0))[0], 0.0);
+        let none = PeriodicBox::<1>::none();
+        assert_eq!(none.wrap(Vector::<1>::new(-3.0)), Vector::<1>::new(-3.0));
+    }
+
+    #[test]
+    fn merging_boxes_checks_extents() {
+        let a = PeriodicBox::<2> { min: Vector::zeros(), max: Vector::<2>::new(1.0, 0.0), axes: [true, false] };
+        let b = PeriodicBox::<2> { min: Vector::zeros(), max: Vector::<2>::new(0.0, 2.0), axes: [false, true] };
+        let m = a.merge(&b).unwrap();
+        assert_eq!(m.axes, [true, true]);
+        assert_eq!(m.length(1), 2.0);
+        let c = PeriodicBox::<2> { min: Vector::zeros(), max: Vector::<2>::new(3.0, 0.0), axes: [true, false] };
+        assert!(a.merge(&c).is_err());
+    }
+}

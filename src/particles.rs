@@ -457,3 +457,95 @@ impl<const D: usize> Particles<D> {
         self.alive_indices().map(|i| self.h[i]).fold(0.0, f64::max)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn store<const D: usize>(n: usize) -> Particles<D> {
+        Particles::from_inits((0..n).map(|k| ParticleInit::new(Vector::<D>::repeat(k as f64), 1.0, 1.0, 0.5))).unwrap()
+    }
+
+    fn spawn_delete_reuse<const D: usize>() {
+        let mut p = store::<D>(5);
+        assert_eq!((p.len(), p.n_alive()), (5, 5));
+        let ids: Vec<u64> = p.id().to_vec();
+        p.delete(1).unwrap();
+        p.delete(3).unwrap();
+        assert!(p.delete(3).is_err(), "double delete must be refused");
+        assert_eq!((p.len(), p.n_alive()), (5, 3));
+        // Spawns reuse the freed slots before growing, and get fresh ids.
+        let a = p.spawn(ParticleInit::new(Vector::<D>::repeat(9.0), 2.0, 1.0, 0.5)).unwrap();
+        let b = p.spawn(ParticleInit::new(Vector::<D>::repeat(8.0), 2.0, 1.0, 0.5)).unwrap();
+        let c = p.spawn(ParticleInit::new(Vector::<D>::repeat(7.0), 2.0, 1.0, 0.5)).unwrap();
+        let mut reused = [a, b];
+        reused.sort();
+        assert_eq!(reused, [1, 3]);
+        assert_eq!(c, 5);
+        let new_ids = [p.id()[a], p.id()[b], p.id()[c]];
+        for id in new_ids {
+            assert!(!ids.contains(&id), "id {id} handed out twice");
+        }
+        assert_eq!(p.mass()[a], 2.0);
+        assert_eq!(p.acc()[a], Vector::<D>::zeros());
+    }
+
+    fn reorder_keeps_identity<const D: usize>() {
+        let mut p = store::<D>(6);
+        p.vel_mut()[4] = Vector::<D>::repeat(3.0);
+        p.delete(2).unwrap();
+        let id4 = p.id()[4];
+        let gen = p.generation();
+        p.reorder(&[5, 4, 3, 1, 0]).unwrap();
+        assert!(p.generation() != gen);
+        assert_eq!((p.len(), p.n_alive()), (5, 5));
+        assert_eq!(p.id()[1], id4);
+        assert_eq!(p.vel()[1], Vector::<D>::repeat(3.0));
+        assert_eq!(p.pos()[1], Vector::<D>::repeat(4.0));
+        assert!(p.reorder(&[0, 1, 2]).is_err(), "incomplete order must be refused");
+        assert!(p.reorder(&[0, 0, 1, 2, 3]).is_err(), "repeated slot must be refused");
+        let next = p.next_id();
+        let s = p.spawn(ParticleInit::new(Vector::<D>::zeros(), 1.0, 1.0, 0.5)).unwrap();
+        assert_eq!(p.id()[s], next);
+    }
+
+    #[test]
+    fn store_in_1d_2d_3d() {
+        spawn_delete_reuse::<1>();
+        spawn_delete_reuse::<2>();
+        spawn_delete_reuse::<3>();
+        reorder_keeps_identity::<1>();
+        reorder_keeps_identity::<2>();
+        reorder_keeps_identity::<3>();
+    }
+
+    #[test]
+    fn copies_read_back_as_inits() {
+        let mut p = store::<2>(3);
+        p.status_mut()[1] = LifeStatus::NewBorn;
+        let init = p.to_init(1);
+        assert_eq!(init.status, LifeStatus::NewBorn);
+        assert_eq!(init.init_pos, Some(p.init_pos()[1]));
+        let s = p.spawn(init).unwrap();
+        assert_eq!(p.pos()[s], p.pos()[1]);
+        assert_ne!(p.id()[s], p.id()[1]);
+    }
+
+    #[test]
+    fn status_codes_round_trip() {
+        for s in [
+            LifeStatus::Mother,
+            LifeStatus::NewBorn,
+            LifeStatus::Adult,
+            LifeStatus::Dying,
+            LifeStatus::Killer,
+            LifeStatus::Wall,
+        ] {
+            assert_eq!(LifeStatus::from_code(s.code()), Some(s));
+        }
+        assert_eq!(LifeStatus::Mother.code(), -1);
+        assert_eq!(LifeStatus::Killer.code(), -2);
+        assert_eq!(LifeStatus::Dying.code(), 2);
+        assert_eq!(LifeStatus::from_code(7), None);
+    }
+}

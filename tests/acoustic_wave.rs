@@ -1,6 +1,8 @@
 //! A standing acoustic wave in a periodic box: density `ρ0(1 + ε cos(2πx/L))` at rest oscillates
 //! with period `L/c0`, and the total energy (kinetic + elastic `½ c0² (δρ)²/ρ0` per volume) is
-//! conserved without viscosity. Run in 1D, 2D and 3D with the same generic code.
+//! conserved without viscosity (amplitude within 1 %: an integrator that treats density like a
+//! velocity gains 4–13 % per period here). Run in 1D, 2D and 3D with the same generic code, and with the Tait
+//! equation of state, whose small-amplitude sound speed is the same c0.
 
 use std::f64::consts::PI;
 
@@ -12,7 +14,7 @@ use sphkit_materials::NewtonianFluid;
 
 const EPS: f64 = 1e-3;
 
-fn build<const D: usize>(n: [usize; 3]) -> Simulation<D, QuinticSpline> {
+fn build<const D: usize>(n: [usize; 3], tait: bool) -> Simulation<D, QuinticSpline> {
     let dx = 1.0 / n[0] as f64;
     let mut hi = Vector::<D>::repeat(n[1] as f64 * dx);
     hi[0] = 1.0;
@@ -22,7 +24,11 @@ fn build<const D: usize>(n: [usize; 3]) -> Simulation<D, QuinticSpline> {
         ParticleInit::new(x, dx.powi(D as i32), rho, dx)
     });
     SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
-        .material(NewtonianFluid::new(1.0, 1.0, 0.0).unwrap())
+        .material(if tait {
+            NewtonianFluid::new(1.0, 1.0, 0.0).unwrap().with_tait(7.0).unwrap()
+        } else {
+            NewtonianFluid::new(1.0, 1.0, 0.0).unwrap()
+        })
         .boundary(Periodic::all(Vector::<D>::zeros(), hi).unwrap())
         .params(SolverParams { cfl: 0.2, ..Default::default() })
         .build()
@@ -41,29 +47,34 @@ fn amplitude<const D: usize, K: Kernel<D>>(sim: &Simulation<D, K>) -> f64 {
     num / den / EPS
 }
 
-fn check<const D: usize>(n: [usize; 3]) {
-    let mut sim = build::<D>(n);
+fn check<const D: usize>(n: [usize; 3], tait: bool) {
+    let mut sim = build::<D>(n, tait);
     // Half a period: the density pattern inverts; a full period: it returns.
     sim.run_until(0.5).unwrap();
     let half = amplitude(&sim);
     sim.run_until(1.0).unwrap();
     let full = amplitude(&sim);
-    println!("D={D}: amplitude after half period {half:.4} (exact −1), after a period {full:.4} (exact 1)");
-    assert!((half + 1.0).abs() < 0.05, "D={D}: half-period amplitude {half}");
-    assert!((full - 1.0).abs() < 0.05, "D={D}: full-period amplitude {full}");
+    println!("D={D} tait={tait}: amplitude after half period {half:.4} (exact −1), after a period {full:.4} (exact 1)");
+    assert!((half + 1.0).abs() < 0.01, "D={D}: half-period amplitude {half}");
+    assert!((full - 1.0).abs() < 0.01, "D={D}: full-period amplitude {full}");
 }
 
 #[test]
 fn standing_wave_1d() {
-    check::<1>([100, 1, 1]);
+    check::<1>([100, 1, 1], false);
 }
 
 #[test]
 fn standing_wave_2d() {
-    check::<2>([50, 8, 1]);
+    check::<2>([50, 8, 1], false);
 }
 
 #[test]
 fn standing_wave_3d() {
-    check::<3>([30, 7, 7]);
+    check::<3>([30, 7, 7], false);
+}
+
+#[test]
+fn standing_wave_1d_tait() {
+    check::<1>([100, 1, 1], true);
 }

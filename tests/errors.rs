@@ -1,0 +1,188 @@
+//! Bad input gets a typed error that names the problem, never a panic; a run that blows up stops
+//! with a diagnostic naming the step and the particle.
+
+use sphkit::geometry::lattice;
+use sphkit::{LifeStatus, ParticleInit, Particles, SimulationBuilder, SolverParams, SphError, Vector};
+use sphkit_boundaries::Periodic;
+use sphkit_kernels::CubicSpline;
+use sphkit_materials::NewtonianFluid;
+
+fn fluid() -> NewtonianFluid {
+    NewtonianFluid::new(1000.0, 10.0, 1e-3).unwrap()
+}
+
+fn block(n: usize) -> Vec<ParticleInit<2>> {
+    let dx = 1.0 / n as f64;
+    lattice(Vector::<2>::zeros(), Vector::<2>::new(1.0, 1.0), dx)
+        .into_iter()
+        .map(|x| ParticleInit::new(x, 1000.0 * dx * dx, 1000.0, 1.3 * dx))
+        .collect()
+}
+
+fn invalid_particle(init: ParticleInit<2>) -> String {
+    let mut inits = block(4);
+    inits.push(init);
+    match Particles::from_inits(inits) {
+        Err(e @ SphError::InvalidParticle { index: 16, .. }) => e.to_string(),
+        other => panic!("expected InvalidParticle for index 16, got {other:?}"),
+    }
+}
+
+#[test]
+fn bad_particles_are_named() {
+    let x = Vector::<2>::new(0.5, 0.5);
+    assert!(invalid_particle(ParticleInit::new(x, 1.0, 1.0, 0.0)).contains("smoothing length h = 0"));
+    assert!(invalid_particle(ParticleInit::new(x, 1.0, 1.0, -0.1)).contains("smoothing length h = -0.1"));
+    assert!(invalid_particle(ParticleInit::new(x, 0.0, 1.0, 0.1)).contains("mass = 0"));
+    assert!(invalid_particle(ParticleInit::new(x, -2.0, 1.0, 0.1)).contains("mass = -2"));
+    assert!(invalid_particle(ParticleInit::new(x, 1.0, f64::NAN, 0.1)).contains("density = NaN"));
+    assert!(invalid_particle(ParticleInit::new(Vector::<2>::new(f64::NAN, 0.0), 1.0, 1.0, 0.1)).contains("position"));
+    assert!(invalid_particle(ParticleInit::new(x, 1.0, 1.0, 0.1).with_velocity(Vector::<2>::new(0.0, f64::INFINITY)))
+        .contains("velocity"));
+}
+
+#[test]
+fn bad_material_parameters_are_named() {
+    for (c0, name) in [(0.0, "c0"), (-3.0, "c0"), (f64::NAN, "c0")] {
+        let e = NewtonianFluid::new(1000.0, c0, 1e-3).unwrap_err();
+        assert!(matches!(&e, SphError::InvalidParameter { name: n, .. } if n == name), "{e}");
+    }
+    let e = NewtonianFluid::new(0.0, 1.0, 1e-3).unwrap_err();
+    assert!(e.to_string().contains("rho0"), "{e}");
+    let e = NewtonianFluid::new(1.0, 1.0, -1.0).unwrap_err();
+    assert!(e.to_string().contains("mu"), "{e}");
+    let e = fluid().with_tait(0.0).unwrap_err();
+    assert!(e.to_string().contains("gamma"), "{e}");
+}
+
+#[test]
+fn empty_sets_and_missing_materials() {
+    let e = SimulationBuilder::new(Particles::<2>::new(), CubicSpline).material(fluid()).build().err().unwrap();
+    assert!(matches!(e, SphError::Empty(_)), "{e}");
+    let e = SimulationBuilder::new(Particles::from_inits(block(4)).unwrap(), CubicSpline).build().err().unwrap();
+    assert!(e.to_string().contains("no material"), "{e}");
+    let mut inits = block(4);
+    inits[3] = inits[3].clone().with_material(2);
+    let e = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline)
+        .material(fluid())
+        .build()
+        .err()
+        .unwrap();
+    assert_eq!(e, SphError::UnknownMaterial { index: 3, material: 2, count: 1 });
+}
+
+#[test]
+fn bad_solver_parameters_are_named() {
+    for (params, name) in [
+        (SolverParams { cfl: f64::NAN, ..Default::default() }, "cfl"),
+        (SolverParams { cfl: 0.0, ..Default::default() }, "cfl"),
+        (SolverParams { body_force: Vector::<2>::new(0.0, f64::NAN), ..Default::default() }, "body_force[1]"),
+        (SolverParams { density_diffusion: Some(-0.1), ..Default::default() }, "density_diffusion"),
+        (SolverParams { density_band: (1.5, 0.5), ..Default::default() }, "density_band.1"),
+    ] {
+        let e = SimulationBuilder::new(Particles::from_inits(block(4)).unwrap(), CubicSpline)
+            .material(fluid())
+            .params(params)
+            .build()
+            .err()
+            .unwrap();
+        assert!(matches!(&e, SphError::InvalidParameter { name: n, .. } if n == name), "{name}: {e}");
+    }
+}
+
+#[test]
+fn particles_outside_a_periodic_box_are_refused() {
+    let mut inits = block(10);
+    inits.push(ParticleInit::new(Vector::<2>::new(1.2, 0.5), 0.1, 1000.0, 0.13));
+    let e = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline)
+        .material(fluid())
+        .boundary(Periodic::along(0, 0.0, 1.0).unwrap())
+        .build()
+        .err()
+        .unwrap();
+    match e {
+        SphError::OutsidePeriodicBox { index, axis, .. } => assert_eq!((index, axis), (100, 0)),
+        other => panic!("expected OutsidePeriodicBox, got {other}"),
+    }
+}
+
+#[test]
+fn degenerate_periodic_boxes_are_refused() {
+    assert!(Periodic::<2>::along(0, 1.0, 1.0).is_err());
+    assert!(Periodic::<2>::along(3, 0.0, 1.0).is_err());
+    assert!(Periodic::<2>::new(Vector::zeros(), Vector::repeat(1.0), [false, false]).is_err());
+    // A box shorter than two interaction radii.
+    let e = SimulationBuilder::new(Particles::from_inits(block(4)).unwrap(), CubicSpline)
+        .material(fluid())
+        .boundary(Periodic::along(0, 0.0, 1.0).unwrap())
+        .build()
+        .err()
+        .unwrap();
+    assert!(matches!(e, SphError::IncompatibleBoundary { .. }), "{e}");
+}
+
+#[test]
+fn unstable_time_step_stops_with_step_and_particle() {
+    // A squeezed patch in the middle and a time step ten times the acoustic limit.
+    let mut inits = block(20);
+    for init in inits.iter_mut() {
+        if (init.pos - Vector::<2>::new(0.5, 0.5)).norm() < 0.1 {
+            init.rho = 1050.0;
+        }
+    }
+    let mut sim =
+        SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline).material(fluid()).build().unwrap();
+    let dt = 10.0 * sim.dt();
+    let mut err = None;
+    for _ in 0..200 {
+        if let Err(e) = sim.step_with(dt) {
+            err = Some(e);
+            break;
+        }
+    }
+    match err {
+        Some(SphError::BlowUp { step, id, slot, reason, .. }) => {
+            assert!(step >= 1 && step == sim.step_count(), "step {step}");
+            assert_eq!(sim.particles().id()[slot], id);
+            assert!(reason.contains("density") || reason.contains("NaN"), "{reason}");
+        }
+        other => panic!("expected BlowUp, got {other:?}"),
+    }
+}
+
+#[test]
+fn nan_in_the_state_is_caught_at_the_next_step() {
+    let mut sim = SimulationBuilder::new(Particles::from_inits(block(10)).unwrap(), CubicSpline)
+        .material(fluid())
+        .build()
+        .unwrap();
+    sim.step().unwrap();
+    let id = sim.particles().id()[42];
+    sim.particles_mut().vel_mut()[42] = Vector::<2>::new(f64::NAN, 0.0);
+    match sim.step() {
+        Err(SphError::BlowUp { step: 2, id: bad, reason, .. }) => {
+            assert!(reason.contains("NaN"), "{reason}");
+            // NaN spreads to neighbours within the step; the first reported is one of them.
+            let p = sim.particles();
+            let slot = p.slot_of_id(bad).unwrap();
+            assert!(bad == id || p.pos()[slot].iter().chain(p.vel()[slot].iter()).any(|x| !x.is_finite()));
+        }
+        other => panic!("expected BlowUp at step 2, got {other:?}"),
+    }
+}
+
+#[test]
+fn fixed_statuses_never_move() {
+    let mut inits = block(10);
+    inits[0] = inits[0].clone().with_status(LifeStatus::Wall).with_velocity(Vector::<2>::new(1.0, 0.0));
+    let mut sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline)
+        .material(fluid())
+        .params(SolverParams { body_force: Vector::<2>::new(0.0, -9.81), ..Default::default() })
+        .build()
+        .unwrap();
+    let x0 = sim.particles().pos()[0];
+    for _ in 0..10 {
+        sim.step().unwrap();
+    }
+    assert_eq!(sim.particles().pos()[0], x0);
+}

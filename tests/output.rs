@@ -1,0 +1,48 @@
+//! VTK output: the frames ParaView opens carry the particle data, and the `.pvd` series lists them.
+
+use sphkit::output::VtkSeries;
+use sphkit::{LifeStatus, ParticleInit, Particles, Vector};
+use vtkio::model::{Attribute, DataSet, Piece};
+use vtkio::Vtk;
+
+#[test]
+fn frames_and_series_round_trip() {
+    let dir = std::env::temp_dir().join(format!("sphkit-output-test-{}", std::process::id()));
+    let mut p = Particles::<2>::from_inits((0..5).map(|k| {
+        ParticleInit::new(Vector::<2>::new(k as f64, 0.5), 1.0, 1000.0 + k as f64, 0.1)
+            .with_velocity(Vector::<2>::new(0.0, k as f64))
+    }))
+    .unwrap();
+    p.status_mut()[2] = LifeStatus::Dying;
+    p.delete(4).unwrap();
+    let mut series = VtkSeries::new(&dir, "test").unwrap();
+    let f0 = series.write(&p, 0.0).unwrap();
+    series.write(&p, 0.5).unwrap();
+    let pvd = std::fs::read_to_string(series.pvd_path()).unwrap();
+    assert!(
+        pvd.contains("test_00000.vtu") && pvd.contains("test_00001.vtu") && pvd.contains("timestep=\"5e-1\""),
+        "{pvd}"
+    );
+
+    let vtk = Vtk::import(&f0).unwrap();
+    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else { panic!("not an unstructured grid") };
+    let Piece::Inline(piece) = &pieces[0] else { panic!("piece not inline") };
+    assert_eq!(piece.num_points(), 4, "deleted particles are not written");
+    let find = |name: &str| {
+        piece.data.point.iter().find_map(|a| match a {
+            Attribute::DataArray(d) if d.name == name => Some(d.data.clone()),
+            _ => None,
+        })
+    };
+    let status: Vec<i32> = find("status").unwrap().cast_into().unwrap();
+    assert_eq!(status, vec![1, 1, 2, 1]);
+    let rho: Vec<f64> = find("density").unwrap().cast_into().unwrap();
+    assert_eq!(rho, vec![1000.0, 1001.0, 1002.0, 1003.0]);
+    let vel: Vec<f64> = find("velocity").unwrap().cast_into().unwrap();
+    assert_eq!(vel.len(), 12, "vectors padded to 3 components");
+    assert_eq!(vel[3 * 3 + 1], 3.0);
+    for name in ["pressure", "id", "mass", "h", "material", "group"] {
+        assert!(find(name).is_some(), "missing field {name}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

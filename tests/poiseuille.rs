@@ -1,0 +1,24 @@
+//! Coarse start-up Poiseuille flow (20 particles across): the profile stays within 2 % of v0 of
+//! the series solution at every comparison time and at steady state.
+//!
+//! Bound: good SPH codes reach 1–2 % of v0 with 20–40 particles across (validation.md section 1);
+//! sphkit measures 0.99 % at 20 across. A viscosity off by 10 % would leave the steady profile
+//! 10 % off, a missing no-slip condition far more.
+
+#[path = "../examples/cases/poiseuille.rs"]
+mod case;
+
+#[test]
+fn poiseuille_startup_20_across() {
+    let cfg = case::Config::new(20);
+    let results = case::run(&cfg, |_, _| Ok(())).unwrap();
+    assert_eq!(results.len(), 5);
+    for c in &results {
+        println!("t = {:>8}: max error {:.3} % of v0", c.t, 100.0 * c.error);
+        assert!(c.error < 0.02, "t = {}: max error {:.3} % of v0", c.t, 100.0 * c.error);
+    }
+    // The flow did start up: the steady centreline is reached within the bound too.
+    let steady = results.last().unwrap();
+    let centre = steady.profile[steady.profile.len() / 2].1;
+    assert!((centre / case::V0 - 1.0).abs() < 0.03, "steady centreline {centre}");
+}
