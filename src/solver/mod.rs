@@ -16,11 +16,13 @@
 //!   Hu & Adams (2012): `p_w = (Σ_f p_f W_wf + (g − a_w)·Σ_f ρ_f r_wf W_wf)/Σ_f W_wf` and the dummy
 //!   velocity `2 v_w − ṽ_f`, which gives no-slip through the viscous term.
 //!
-//! Time integration is a kick–drift–kick leapfrog (velocity Verlet) with one force evaluation per
-//! step: `v += dt/2·a; x += dt·v; search; a = f(x, v, ρ); v += dt/2·a` (density and material state
-//! kicked alongside the velocity). The step is the minimum of the acoustic, viscous and force
-//! limits. Every loop is a rayon parallel loop in which each particle sums its own interactions in
-//! the sorted order of its neighbour list, so results are bitwise identical for any thread count.
+//! Time integration is a kick–drift–kick leapfrog with one force evaluation per step:
+//! `v += dt/2·a; (ρ, S) += dt·rate(x + dt/2·v, v); x += dt·v; search; a = f(x, v, ρ, S); v += dt/2·a`.
+//! Density and material state advance like positions, from the half-step velocity at the
+//! midpoint configuration, which makes the acoustic (ρ, v) pair a Störmer–Verlet pair; kicking ρ
+//! alongside v instead amplifies sound waves every step (see `tests/acoustic_wave.rs`). The step
+//! is the minimum of the acoustic, viscous and force limits. Every loop is a rayon parallel loop in
+//! which each particle sums its own interactions in the sorted order of its neighbour list, so results are bitwise identical for any thread count.
 
 mod params;
 mod rates;
@@ -379,7 +381,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         self.run_hooks(false)?;
 
         self.search_neighbours()?;
-        let sort = self.params.sort_every > 0 && (self.step + 1) % self.params.sort_every == 0;
+        let sort = self.params.sort_every > 0 && (self.step + 1).is_multiple_of(self.params.sort_every);
         if sort {
             if let Some(order) = self.search.cell_order().map(|o| o.to_vec()) {
                 self.particles.reorder(&order)?;

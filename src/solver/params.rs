@@ -112,7 +112,7 @@ impl<const D: usize> SolverParams<D> {
         }
         let (lo, hi) = self.density_band;
         check_positive("density_band.0", lo)?;
-        if !(hi > lo) {
+        if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
             return Err(SphError::param("density_band.1", hi, "must be greater than density_band.0"));
         }
         Ok(())
