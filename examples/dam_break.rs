@@ -90,7 +90,8 @@ fn build<const D: usize>(dx: f64) -> sphkit::Result<Simulation<D, WendlandC2>> {
         inits.push(ParticleInit::new(x, mass, rho, h));
     }
     // Walls: bottom, left, right (and front/back in 3D), open at the top.
-    let top = 1.2 * H;
+    // Tall enough that the run-up on the far wall (about 1.5 H) stays inside.
+    let top = 3.0 * H;
     let (zlo, zhi) = if D == 3 { (-w, depth + w) } else { (0.0, 0.0) };
     for x in lattice(corner(-w, -w, zlo), corner(TANK + w, top, zhi), dx) {
         let inside = x[0] > 0.0 && x[0] < TANK && x[1] > 0.0 && (D < 3 || (x[2] > 0.0 && x[2] < depth));
@@ -172,6 +173,15 @@ fn run<const D: usize>(args: &Args) -> sphkit::Result<bool> {
     let search = (tm.search - s0).as_secs_f64();
     let rate = (tm.particle_steps - ps0) as f64 / wall;
     let escaped = escaped::<D>(&sim);
+    if escaped > 0 {
+        let p = sim.particles();
+        for i in p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult) {
+            let x = p.pos()[i];
+            if x[0] < 0.0 || x[0] > TANK || x[1] < 0.0 {
+                println!("  escaped: id {} at {:?}, velocity {:?}", p.id()[i], x.as_slice(), p.vel()[i].as_slice());
+            }
+        }
+    }
     let ok = escaped == 0 && ritter_ok;
     println!(
         "  {:.3e} fluid particle-steps/s, {:.1} % of the time in neighbour search ({} steps in {wall:.2} s)",

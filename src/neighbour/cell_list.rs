@@ -22,6 +22,8 @@ pub struct CellList<const D: usize> {
     /// Sparse mode: occupied keys and their starts in `sorted`.
     sparse_keys: Vec<u64>,
     sparse_start: Vec<usize>,
+    /// (key, slot) scratch, kept to avoid an allocation per search.
+    pairs: Vec<(u64, usize)>,
 }
 
 /// Geometry of the cell grid for one search.
@@ -173,6 +175,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
             }
             self.sparse_start.push(pairs.len());
         }
+        self.pairs = pairs;
 
         let (h, alive) = (particles.h(), particles.alive());
         let this = &*self;
