@@ -13,7 +13,8 @@
 //! ```
 //!
 //! Prints fluid particle-steps per second and the share of time in the neighbour search, with
-//! the thread count of rayon (set RAYON_NUM_THREADS). Its own check: no particle leaves the tank
+//! the thread count of rayon (set RAYON_NUM_THREADS). Its own check: no particle goes through a
+//! wall (past the first wall layer, dx/2 behind the face)
 //! and, for a physical run, the surge front stays behind the Ritter (1892) dry-bed front
 //! `a + 2 sqrt(g H) t`, the upper bound of an inviscid shallow-water wave.
 
@@ -172,12 +173,12 @@ fn run<const D: usize>(args: &Args) -> sphkit::Result<bool> {
     let wall = (tm.total - t0).as_secs_f64();
     let search = (tm.search - s0).as_secs_f64();
     let rate = (tm.particle_steps - ps0) as f64 / wall;
-    let escaped = escaped::<D>(&sim);
+    let escaped = escaped::<D>(&sim, dx);
     if escaped > 0 {
         let p = sim.particles();
         for i in p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult) {
             let x = p.pos()[i];
-            if x[0] < 0.0 || x[0] > TANK || x[1] < 0.0 {
+            if outside(&x, dx) {
                 println!("  escaped: id {} at {:?}, velocity {:?}", p.id()[i], x.as_slice(), p.vel()[i].as_slice());
             }
         }
@@ -190,7 +191,7 @@ fn run<const D: usize>(args: &Args) -> sphkit::Result<bool> {
         sim.step_count()
     );
     println!(
-        "dam_break: {D}D front at x = {front:.3} m at t = {:.3} s, {escaped} particles left the tank, {rate:.3e} particle-steps/s (reference Ritter 1892 front bound{})",
+        "dam_break: {D}D front at x = {front:.3} m at t = {:.3} s, {escaped} particles through a wall, {rate:.3e} particle-steps/s (reference Ritter 1892 front bound{})",
         sim.time(),
         if ok { "" } else { ": FAILED" }
     );
@@ -206,14 +207,15 @@ fn front_position<const D: usize>(sim: &Simulation<D, WendlandC2>) -> f64 {
         .fold(A, f64::max)
 }
 
-/// Fluid particles outside the tank walls.
-fn escaped<const D: usize>(sim: &Simulation<D, WendlandC2>) -> usize {
+/// Whether a fluid particle has passed the first layer of wall particles (which sits dx/2 behind
+/// the wall face), i.e. has gone through a wall rather than just touched it.
+fn outside<const D: usize>(x: &Vector<D>, dx: f64) -> bool {
+    let m = 0.5 * dx;
+    x[0] < -m || x[0] > TANK + m || x[1] < -m || (D == 3 && (x[2] < -m || x[2] > 1.0 + m))
+}
+
+/// Fluid particles that went through a wall.
+fn escaped<const D: usize>(sim: &Simulation<D, WendlandC2>, dx: f64) -> usize {
     let p = sim.particles();
-    p.alive_indices()
-        .filter(|&i| p.status()[i] == LifeStatus::Adult)
-        .filter(|&i| {
-            let x = p.pos()[i];
-            x[0] < 0.0 || x[0] > TANK || x[1] < 0.0 || (D == 3 && (x[2] < 0.0 || x[2] > 1.0))
-        })
-        .count()
+    p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult && outside(&p.pos()[i], dx)).count()
 }

@@ -35,6 +35,9 @@ pub mod particles;
 pub mod solver;
 pub mod status;
 
+/// The linear-algebra crate sphkit's vectors and tensors come from.
+pub use nalgebra;
+
 pub use boundary::{Boundary, PeriodicBox, StepContext};
 pub use dim::{Tensor, Vector};
 pub use error::{Result, SphError};

@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum LifeStatus {
     /// Fixed particle behind an inlet; new-borns copy themselves once they lose contact with every
-    /// mother. Takes no part in the physics.
+    /// mother. In the physics it acts like a wall particle moving with the velocity its boundary
+    /// prescribes (pressure and density extrapolated from the fluid), so that the fluid at the
+    /// inlet has a complete kernel support.
     Mother,
     /// Inlet particle with prescribed velocity.
     NewBorn,
@@ -17,7 +19,8 @@ pub enum LifeStatus {
     Adult,
     /// Outlet particle whose state is frozen except its position.
     Dying,
-    /// Fixed particle at an outlet; adults touching one become dying. Takes no part in the physics.
+    /// Fixed particle at an outlet; adults touching one become dying. Takes no part in the physics
+    /// (a marker).
     Killer,
     /// Fixed wall dummy particle (no-slip, pressure extrapolated from the fluid).
     Wall,
@@ -49,10 +52,16 @@ impl LifeStatus {
         }
     }
 
-    /// Markers (mothers and killers) only steer the lifecycle: they exert no force and carry no
-    /// density, so that an outlet of killers does not act as a wall.
+    /// Markers (killers) only steer the lifecycle: they exert no force and carry no density, so
+    /// that an outlet of killers does not act as a wall.
     pub const fn is_marker(self) -> bool {
-        matches!(self, LifeStatus::Mother | LifeStatus::Killer)
+        matches!(self, LifeStatus::Killer)
+    }
+
+    /// Fixed particles whose pressure, density and (dummy) velocity are extrapolated from the
+    /// fluid (Adami et al. 2012): walls and mothers.
+    pub const fn is_wall_like(self) -> bool {
+        matches!(self, LifeStatus::Wall | LifeStatus::Mother)
     }
 
     /// Particles whose density and velocity evolve by the SPH equations (adults and new-borns; the

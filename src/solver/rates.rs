@@ -58,11 +58,12 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let f = self.particles.fields();
         let (pos, vel, rho, mass, h, status, material, alive, fixed, state) =
             (&*f.pos, &*f.vel, &*f.rho, f.mass, f.h, f.status, f.material, f.alive, f.fixed, &*f.stress);
-        // Velocity seen by neighbours: walls keep their dummy velocity from the last force pass.
+        // Velocity seen by neighbours: walls and mothers keep their dummy velocity from the last
+        // force pass.
         let seen = &mut self.vel_seen;
         seen.resize(n, Vector::zeros());
         seen.par_iter_mut().enumerate().for_each(|(i, s)| {
-            if status[i] != LifeStatus::Wall {
+            if !status[i].is_wall_like() {
                 *s = vel[i];
             }
         });
@@ -139,7 +140,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             let (pr, rho) = (&*f.p, &*f.rho);
             seen.par_iter_mut().zip(wall.par_iter_mut()).enumerate().for_each(|(i, (vs, wl))| {
                 *vs = vel[i];
-                if !alive[i] || status[i] != LifeStatus::Wall {
+                if !alive[i] || !status[i].is_wall_like() {
                     return;
                 }
                 let (mut sw, mut spw, mut sv) = (0.0, 0.0, Vector::<D>::zeros());
@@ -164,7 +165,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             });
         }
         f.p.par_iter_mut().zip(f.rho.par_iter_mut()).enumerate().for_each(|(i, (pi, ri))| {
-            if alive[i] && status[i] == LifeStatus::Wall {
+            if alive[i] && status[i].is_wall_like() {
                 (*pi, *ri) = wall[i];
             }
         });

@@ -1,0 +1,343 @@
+//! The particle lifecycle inflow/outflow of Topalovic et al. (section 4.3 of the reference paper).
+
+use std::sync::{Arc, Mutex};
+
+use sphkit::{Boundary, LifeStatus, NeighbourList, ParticleInit, Particles, Result, SphError, StepContext, Vector};
+
+use crate::profiles::{ScalarFn, VelocityFn};
+
+/// Births, deaths and mass through one inlet or outlet, in the last step and since the start.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FlowCounter {
+    /// Particles born (inlet) or deleted (outlet) in the last step.
+    pub step_count: usize,
+    /// Mass born or deleted in the last step.
+    pub step_mass: f64,
+    /// Particles born or deleted since the start.
+    pub total_count: usize,
+    /// Mass born or deleted since the start.
+    pub total_mass: f64,
+    /// Particles that started dying at this outlet since the start (outlets only).
+    pub total_dying: usize,
+}
+
+impl FlowCounter {
+    pub(crate) fn add(&mut self, mass: f64) {
+        self.step_count += 1;
+        self.step_mass += mass;
+        self.total_count += 1;
+        self.total_mass += mass;
+    }
+
+    pub(crate) fn new_step(&mut self) {
+        self.step_count = 0;
+        self.step_mass = 0.0;
+    }
+}
+
+/// Bookkeeping of a [`Lifecycle`] boundary, shared through [`Lifecycle::stats`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LifecycleStats {
+    /// Simulated time of the last update.
+    pub time: f64,
+    /// Per inlet, in the order added: births and mass in.
+    pub inlets: Vec<FlowCounter>,
+    /// Per outlet, in the order added: deaths and mass out.
+    pub outlets: Vec<FlowCounter>,
+}
+
+/// One inlet: the mothers and new-borns that carry its group tag.
+pub struct Inlet<const D: usize> {
+    /// Name for messages and CSV headers.
+    pub name: String,
+    /// Prescribed velocity of its new-borns (and of its mothers, which move nowhere but lend
+    /// the velocity to the viscous term like a moving wall).
+    pub velocity: VelocityFn<D>,
+    /// Density of a fresh copy.
+    pub density: f64,
+}
+
+/// One outlet: the killers that carry its group tag.
+pub struct Outlet {
+    /// Name for messages and CSV headers.
+    pub name: String,
+    /// Pressure prescribed to its dying particles (default 0).
+    pub pressure: ScalarFn,
+}
+
+impl<const D: usize> Inlet<D> {
+    /// An inlet with the given prescribed velocity and fresh-copy density.
+    pub fn new(name: &str, velocity: VelocityFn<D>, density: f64) -> Self {
+        Self { name: name.into(), velocity, density }
+    }
+}
+
+impl Outlet {
+    /// An outlet with zero pressure.
+    pub fn new(name: &str) -> Self {
+        Self { name: name.into(), pressure: Arc::new(|_| 0.0) }
+    }
+
+    /// Prescribes a constant pressure to the dying particles.
+    pub fn with_pressure(mut self, p: f64) -> Self {
+        self.pressure = Arc::new(move |_| p);
+        self
+    }
+
+    /// Prescribes a pressure `p(t)` to the dying particles.
+    pub fn with_pressure_fn(mut self, p: impl Fn(f64) -> f64 + Send + Sync + 'static) -> Self {
+        self.pressure = Arc::new(p);
+        self
+    }
+}
+
+/// The paper's particle lifecycle (section 4.3), decided from the neighbour lists of each step:
+///
+/// * a **new-born** (status 0) with no **mother** (−1) in contact copies itself to its initial
+///   position — the copy is a new new-born with the prescribed velocity, fresh density and a new
+///   id — and the original becomes an **adult** (1);
+/// * an adult in contact with a **killer** (−2) becomes **dying** (2): its density, velocity and
+///   stress freeze, its pressure is the outlet's, and it moves on in a straight line while still
+///   acting as a neighbour, so the pressure does not drop at the outlet;
+/// * a dying particle no longer in contact with any killer is deleted.
+///
+/// "Contact" means a distance below `support · h` of the special particle (mother or killer),
+/// i.e. its own smoothing length: killers get a small h so they form a thin barrier, and the
+/// mothers' h sets the birth interval (see [`Lifecycle::mother_h_for_spacing`]).
+///
+/// Inlets and outlets are just sets of particles identified by their group tag: any number, any
+/// shape, no plane and no direction keyword, and the prescribed velocity need not be
+/// perpendicular to the inlet.
+pub struct Lifecycle<const D: usize> {
+    inlets: Vec<(u32, Inlet<D>)>,
+    outlets: Vec<(u32, Outlet)>,
+    stats: Arc<Mutex<LifecycleStats>>,
+    copies: Vec<usize>,
+    dying: Vec<(usize, usize)>,
+    deaths: Vec<(usize, usize)>,
+}
+
+impl<const D: usize> Default for Lifecycle<D> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const D: usize> Lifecycle<D> {
+    /// A lifecycle boundary with no inlet and no outlet yet.
+    pub fn new() -> Self {
+        Self {
+            inlets: Vec::new(),
+            outlets: Vec::new(),
+            stats: Arc::new(Mutex::new(LifecycleStats::default())),
+            copies: Vec::new(),
+            dying: Vec::new(),
+            deaths: Vec::new(),
+        }
+    }
+
+    /// Adds an inlet whose mothers and new-borns carry the group tag `group`.
+    pub fn inlet(mut self, group: u32, inlet: Inlet<D>) -> Self {
+        self.inlets.push((group, inlet));
+        self.stats.lock().unwrap().inlets.push(FlowCounter::default());
+        self
+    }
+
+    /// Adds an outlet whose killers carry the group tag `group`.
+    pub fn outlet(mut self, group: u32, outlet: Outlet) -> Self {
+        self.outlets.push((group, outlet));
+        self.stats.lock().unwrap().outlets.push(FlowCounter::default());
+        self
+    }
+
+    /// A handle on the bookkeeping, readable while the simulation owns the boundary.
+    pub fn stats(&self) -> Arc<Mutex<LifecycleStats>> {
+        self.stats.clone()
+    }
+
+    /// Mothers' smoothing length for births every `dx` of travel.
+    ///
+    /// A new-born starting at distance `d0` from the nearest mother (measured along the flow)
+    /// loses contact after travelling `support · h_m − d0`, and its copy then starts again from
+    /// the initial position, so consecutive new-borns are `support · h_m − d0` apart along the
+    /// flow, whatever the speed: `h_m = (d0 + dx) / support`. The spacing is exact up to the
+    /// distance travelled in one step (contact is checked once per step).
+    pub fn mother_h_for_spacing(d0: f64, dx: f64, support: f64) -> f64 {
+        (d0 + dx) / support
+    }
+
+    fn inlet_index(&self, group: u32) -> Option<usize> {
+        self.inlets.iter().position(|(g, _)| *g == group)
+    }
+
+    fn outlet_index(&self, group: u32) -> Option<usize> {
+        self.outlets.iter().position(|(g, _)| *g == group)
+    }
+}
+
+/// Whether `i` touches a particle of status `kind` within that particle's own support radius;
+/// returns the first such neighbour.
+fn contact<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    ctx_support: f64,
+    periodic: &sphkit::PeriodicBox<D>,
+    i: usize,
+    kind: LifeStatus,
+) -> Option<usize> {
+    let (pos, h, status) = (p.pos(), p.h(), p.status());
+    nl.of(i).iter().map(|&j| j as usize).find(|&j| {
+        status[j] == kind && {
+            let rc = ctx_support * h[j];
+            periodic.min_image(pos[i] - pos[j]).norm_squared() < rc * rc
+        }
+    })
+}
+
+impl<const D: usize> Boundary<D> for Lifecycle<D> {
+    fn name(&self) -> &str {
+        "lifecycle"
+    }
+
+    fn validate(&self, particles: &Particles<D>, _support: f64) -> Result<()> {
+        if self.inlets.is_empty() && self.outlets.is_empty() {
+            return Err(SphError::Empty("lifecycle boundary without inlets or outlets".into()));
+        }
+        for (g, inlet) in &self.inlets {
+            sphkit::error::check_positive(&format!("inlet `{}` density", inlet.name), inlet.density)?;
+            let mothers = particles
+                .alive_indices()
+                .filter(|&i| particles.status()[i] == LifeStatus::Mother && particles.group()[i] == *g)
+                .count();
+            let newborns = particles
+                .alive_indices()
+                .filter(|&i| particles.status()[i] == LifeStatus::NewBorn && particles.group()[i] == *g)
+                .count();
+            if mothers == 0 || newborns == 0 {
+                return Err(SphError::Empty(format!(
+                    "inlet `{}` (group {g}) has {mothers} mother and {newborns} new-born particles; it needs both",
+                    inlet.name
+                )));
+            }
+        }
+        for (g, outlet) in &self.outlets {
+            let killers = particles
+                .alive_indices()
+                .filter(|&i| particles.status()[i] == LifeStatus::Killer && particles.group()[i] == *g)
+                .count();
+            if killers == 0 {
+                return Err(SphError::Empty(format!("outlet `{}` (group {g}) has no killer particles", outlet.name)));
+            }
+        }
+        for i in particles.alive_indices() {
+            let g = particles.group()[i];
+            match particles.status()[i] {
+                LifeStatus::Mother | LifeStatus::NewBorn if self.inlet_index(g).is_none() => {
+                    return Err(SphError::InvalidParticle {
+                        index: i,
+                        reason: format!("{:?} particle of group {g}, which is no inlet", particles.status()[i]),
+                    })
+                }
+                LifeStatus::Killer if self.outlet_index(g).is_none() => {
+                    return Err(SphError::InvalidParticle {
+                        index: i,
+                        reason: format!("killer particle of group {g}, which is no outlet"),
+                    })
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    fn after_neighbour_search(&mut self, ctx: &mut StepContext<'_, D>, nl: &NeighbourList) -> Result<()> {
+        let p = &*ctx.particles;
+        self.copies.clear();
+        self.dying.clear();
+        self.deaths.clear();
+        for i in p.alive_indices() {
+            match p.status()[i] {
+                LifeStatus::NewBorn if self.inlet_index(p.group()[i]).is_some() => {
+                    if contact(p, nl, ctx.support, ctx.periodic, i, LifeStatus::Mother).is_none() {
+                        self.copies.push(i);
+                    }
+                }
+                LifeStatus::Adult => {
+                    if let Some(k) = contact(p, nl, ctx.support, ctx.periodic, i, LifeStatus::Killer) {
+                        if let Some(o) = self.outlet_index(p.group()[k]) {
+                            self.dying.push((i, o));
+                        }
+                    }
+                }
+                LifeStatus::Dying => {
+                    if contact(p, nl, ctx.support, ctx.periodic, i, LifeStatus::Killer).is_none() {
+                        if let Some(o) = self.outlet_index(p.group()[i]) {
+                            self.deaths.push((i, o));
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        let mut guard = self.stats.lock().unwrap();
+        let stats = &mut *guard;
+        stats.time = ctx.time;
+        stats.inlets.iter_mut().chain(stats.outlets.iter_mut()).for_each(FlowCounter::new_step);
+        let particles = &mut *ctx.particles;
+        for &i in &self.copies {
+            let g = particles.group()[i];
+            let k = self.inlet_index(g).expect("checked above");
+            let inlet = &self.inlets[k].1;
+            let x0 = particles.init_pos()[i];
+            let copy = ParticleInit::new(x0, particles.mass()[i], inlet.density, particles.h()[i])
+                .with_velocity((inlet.velocity)(&x0, ctx.time))
+                .with_status(LifeStatus::NewBorn)
+                .with_material(particles.material()[i])
+                .with_group(g);
+            particles.status_mut()[i] = LifeStatus::Adult;
+            let mass = particles.mass()[i];
+            particles.spawn(copy)?;
+            stats.inlets[k].add(mass);
+        }
+        for &(i, o) in &self.dying {
+            particles.status_mut()[i] = LifeStatus::Dying;
+            particles.group_mut()[i] = self.outlets[o].0;
+            particles.p_mut()[i] = (self.outlets[o].1.pressure)(ctx.time);
+            stats.outlets[o].total_dying += 1;
+        }
+        for &(i, o) in &self.deaths {
+            let mass = particles.mass()[i];
+            particles.delete(i)?;
+            stats.outlets[o].add(mass);
+        }
+        Ok(())
+    }
+
+    fn prescribe(&mut self, particles: &mut Particles<D>, time: f64) {
+        let f = particles.fields();
+        for i in 0..f.pos.len() {
+            if !f.alive[i] {
+                continue;
+            }
+            match f.status[i] {
+                LifeStatus::NewBorn | LifeStatus::Mother => {
+                    if let Some(k) = self.inlet_index(f.group[i]) {
+                        let x = if f.status[i] == LifeStatus::NewBorn { f.init_pos[i] } else { f.pos[i] };
+                        f.vel[i] = (self.inlets[k].1.velocity)(&x, time);
+                    }
+                }
+                LifeStatus::Dying => {
+                    if let Some(o) = self.outlet_index(f.group[i]) {
+                        f.p[i] = (self.outlets[o].1.pressure)(time);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+}
+
+/// Distance from `x` to the nearest of `points` (for placing mothers and new-borns).
+pub fn nearest_distance<const D: usize>(x: &Vector<D>, points: &[Vector<D>]) -> f64 {
+    points.iter().map(|p| (p - x).norm()).fold(f64::INFINITY, f64::min)
+}
