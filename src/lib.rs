@@ -45,5 +45,7 @@ pub use kernel::Kernel;
 pub use material::Material;
 pub use neighbour::{BruteForce, CellList, KdTreeSearch, NeighbourList, NeighbourSearch};
 pub use particles::{ParticleFields, ParticleInit, Particles};
-pub use solver::{ArtificialViscosity, ParticleShifting, Simulation, SimulationBuilder, SolverParams, Timings};
+pub use solver::{
+    ArtificialViscosity, ParticleShifting, Simulation, SimulationBuilder, SolverParams, Timings, WallRepulsion,
+};
 pub use status::LifeStatus;

@@ -53,7 +53,7 @@ pub struct Inlet<const D: usize> {
     /// Prescribed velocity of its new-borns (and of its mothers, which move nowhere but lend
     /// the velocity to the viscous term like a moving wall).
     pub velocity: VelocityFn<D>,
-    /// Density of a fresh copy.
+    /// Reference density of the inlet fluid (validated; copies take their original's density).
     pub density: f64,
 }
 
@@ -94,8 +94,9 @@ impl Outlet {
 /// The paper's particle lifecycle (section 4.3), decided from the neighbour lists of each step:
 ///
 /// * a **new-born** (status 0) with no **mother** (−1) in contact copies itself to its initial
-///   position — the copy is a new new-born with the prescribed velocity, fresh density and a new
-///   id — and the original becomes an **adult** (1);
+///   position — the copy is a new new-born with the prescribed velocity, zero stress, the
+///   original's density (so that no pressure hole opens at the inlet) and a new id — and the
+///   original becomes an **adult** (1);
 /// * an adult in contact with a **killer** (−2) becomes **dying** (2): its density, velocity and
 ///   stress freeze, its pressure is the outlet's, and it moves on in a straight line while still
 ///   acting as a neighbour, so the pressure does not drop at the outlet;
@@ -289,7 +290,10 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             let k = self.inlet_index(g).expect("checked above");
             let inlet = &self.inlets[k].1;
             let x0 = particles.init_pos()[i];
-            let copy = ParticleInit::new(x0, particles.mass()[i], inlet.density, particles.h()[i])
+            // The copy takes the original's density (≈ the inlet density a dx downstream): a copy at
+            // the rest density would open a pressure hole at the inlet at every birth.
+            let rho = particles.rho()[i];
+            let copy = ParticleInit::new(x0, particles.mass()[i], rho, particles.h()[i])
                 .with_velocity((inlet.velocity)(&x0, ctx.time))
                 .with_status(LifeStatus::NewBorn)
                 .with_material(particles.material()[i])

@@ -20,7 +20,7 @@ pub struct BirthPlane<const D: usize> {
     pub group: u32,
     /// Prescribed velocity of its new-borns.
     pub velocity: VelocityFn<D>,
-    /// Density of a fresh copy.
+    /// Reference density of the inlet fluid (validated; copies take their original's density).
     pub density: f64,
 }
 
@@ -194,7 +194,8 @@ impl<const D: usize> Boundary<D> for Planes<D> {
         for &(i, k) in &self.copies {
             let b = &self.births[k];
             let x0 = particles.init_pos()[i];
-            let copy = ParticleInit::new(x0, particles.mass()[i], b.density, particles.h()[i])
+            // As in the lifecycle: the copy takes the original's density, not the rest density.
+            let copy = ParticleInit::new(x0, particles.mass()[i], particles.rho()[i], particles.h()[i])
                 .with_velocity((b.velocity)(&x0, ctx.time))
                 .with_status(LifeStatus::NewBorn)
                 .with_material(particles.material()[i])

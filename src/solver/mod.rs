@@ -27,7 +27,7 @@
 mod params;
 mod rates;
 
-pub use params::{ArtificialViscosity, ParticleShifting, SolverParams};
+pub use params::{ArtificialViscosity, ParticleShifting, SolverParams, WallRepulsion};
 
 use std::time::{Duration, Instant};
 

@@ -38,10 +38,23 @@ impl Default for ParticleShifting {
     }
 }
 
+/// Repulsive wall force of Lennard-Jones type (Monaghan 1994) between fluid and wall particles:
+/// `f/m = D [(r0/r)^12 − (r0/r)^4] r_ij / r²` for `r < r0`, with `r0 = cutoff · Δx_w` and
+/// `Δx_w = (m_w/ρ_w)^{1/D}` the wall particle spacing. A last line of defence that keeps fluid
+/// out of walls where the pressure extrapolation alone lets particles creep in (inlet corners,
+/// elastic walls); zero for particles at least one spacing from every wall particle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WallRepulsion {
+    /// Strength D, in units of velocity squared (Monaghan: of the order of the largest v²).
+    pub strength: f64,
+    /// Range r0 in units of the wall particle spacing (1.0).
+    pub cutoff: f64,
+}
+
 /// Parameters of the WCSPH solver.
 ///
 /// Defaults: no body force, CFL 0.25, viscous number 0.125, force number 0.25, no cap on dt,
-/// no artificial viscosity, no density diffusion, no particle shifting, density band [0.5, 2] ρ0, sort every 25 steps.
+/// no artificial viscosity, no density diffusion, no particle shifting, no wall repulsion, density band [0.5, 2] ρ0, sort every 25 steps.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SolverParams<const D: usize> {
     /// Body force per unit mass (gravity, a driving pressure gradient).
@@ -61,6 +74,8 @@ pub struct SolverParams<const D: usize> {
     pub density_diffusion: Option<f64>,
     /// Particle shifting; `None` switches it off.
     pub particle_shifting: Option<ParticleShifting>,
+    /// Lennard-Jones wall repulsion; `None` switches it off.
+    pub wall_repulsion: Option<WallRepulsion>,
     /// Sane band for `ρ/ρ0`: a particle outside it stops the run with [`SphError::BlowUp`].
     pub density_band: (f64, f64),
     /// Sort the particle store by cell every this many steps (0: never).
@@ -78,6 +93,7 @@ impl<const D: usize> Default for SolverParams<D> {
             artificial_viscosity: None,
             density_diffusion: None,
             particle_shifting: None,
+            wall_repulsion: None,
             density_band: (0.5, 2.0),
             sort_every: 25,
         }
@@ -109,6 +125,10 @@ impl<const D: usize> SolverParams<D> {
             check_non_negative("particle_shifting.a", s.a)?;
             check_non_negative("particle_shifting.r", s.r)?;
             check_positive("particle_shifting.max_shift", s.max_shift)?;
+        }
+        if let Some(w) = self.wall_repulsion {
+            check_non_negative("wall_repulsion.strength", w.strength)?;
+            check_positive("wall_repulsion.cutoff", w.cutoff)?;
         }
         let (lo, hi) = self.density_band;
         check_positive("density_band.0", lo)?;

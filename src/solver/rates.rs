@@ -116,6 +116,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let g = self.params.body_force;
         let pb = self.periodic;
         let av = self.params.artificial_viscosity;
+        let lj = self.params.wall_repulsion;
         let kernel = &self.kernel;
         let mat: &[MatInfo] = &self.mat;
         let materials = &self.materials;
@@ -157,7 +158,11 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 }
                 *wl = if sw > 0.0 {
                     let pw = spw / sw;
-                    *vs = vel[i] * 2.0 - sv / sw;
+                    // Walls mirror the fluid velocity for no-slip; mothers continue the inflow
+                    // and show the fluid their prescribed velocity as it is.
+                    if status[i] == LifeStatus::Wall {
+                        *vs = vel[i] * 2.0 - sv / sw;
+                    }
                     (pw, materials[material[i]].density(pw))
                 } else {
                     (0.0, mat[material[i]].rho0)
@@ -231,6 +236,16 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     continue;
                 }
                 let d = r2.sqrt();
+                if let Some(lj) = lj {
+                    if status[j] == LifeStatus::Wall {
+                        let r0 = lj.cutoff * (mass[j] / rho[j]).powf(1.0 / D as f64);
+                        if d < r0 {
+                            let q = r0 / d;
+                            let q4 = q * q * q * q;
+                            a += r * (lj.strength * (q4 * q4 * q4 - q4) / r2);
+                        }
+                    }
+                }
                 let gw = r * (kernel.dw_dr(d, hb) / d);
                 let (mj, rj) = (mass[j], rho[j]);
                 let mjm = &mat[material[j]];

@@ -1,0 +1,291 @@
+//! A straight 2D channel at Poiseuille conditions, run with each boundary strategy (periodic,
+//! birth/death planes, lifecycle) and optionally rotated to an angle to both axes. Shared by the
+//! strategy comparison tests and the `fig6_lifecycle_2d` example.
+//!
+//! Non-dimensional: width W = 1, length `length`, ν = 0.1, ρ0 = 1, centreline velocity 1
+//! (Re = U_mean W / ν ≈ 6.7). Inflow/outflow strategies prescribe the parabolic profile at the
+//! inlet and zero pressure at the outlet; the periodic strategy drives the same flow with the
+//! body force F = 8 ν u_max / W².
+
+#![allow(dead_code)]
+
+use sphkit::nalgebra::Rotation2;
+use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};
+use sphkit_boundaries::profiles::{self, VelocityFn};
+use sphkit_boundaries::{
+    BirthPlane, DeathPlane, Inlet, Lifecycle, LifecycleStats, Outlet, Periodic, Planes, PlanesStats,
+};
+use sphkit_kernels::QuinticSpline;
+use sphkit_materials::NewtonianFluid;
+use std::sync::{Arc, Mutex};
+
+/// Channel width.
+pub const W: f64 = 1.0;
+/// Kinematic viscosity.
+pub const NU: f64 = 0.1;
+/// Centreline velocity of the steady profile.
+pub const U_MAX: f64 = 1.0;
+/// Sound speed.
+pub const C0: f64 = 10.0;
+/// Wall (and mother) layers: the quintic support is 3h with h = dx.
+pub const LAYERS: usize = 3;
+
+/// Which boundary strategy drives the channel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Strategy {
+    /// Periodic along the channel, body-force driven.
+    Periodic,
+    /// Birth plane at the inlet, death plane at the outlet.
+    Planes,
+    /// Mothers, new-borns, killers and dying particles.
+    Lifecycle,
+}
+
+/// Case parameters.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// Particles across the channel.
+    pub n_across: usize,
+    /// Channel length in widths.
+    pub length: f64,
+    /// Rotation of the whole channel (radians) — an angle to both axes when not a multiple of 90°.
+    pub angle: f64,
+    /// Start with the channel empty (only new-borns and walls) instead of full of fluid moving
+    /// with the steady profile. (Filled at rest, the outlet column would start dying with zero
+    /// velocity and, frozen, stay forever as a barrier: dying particles keep the velocity they
+    /// had, as in the paper, which starts from an empty vessel.)
+    pub empty: bool,
+}
+
+impl Config {
+    /// Default: 16 across, 4 widths long, axis-aligned, pre-filled with the steady profile.
+    pub fn new(n_across: usize) -> Self {
+        Self { n_across, length: 4.0, angle: 0.0, empty: false }
+    }
+
+    /// Particle spacing.
+    pub fn dx(&self) -> f64 {
+        W / self.n_across as f64
+    }
+
+    /// Unit vector along the channel.
+    pub fn dir(&self) -> Vector<2> {
+        Vector::<2>::new(self.angle.cos(), self.angle.sin())
+    }
+
+    /// Maps channel coordinates (s along from the inlet, n across from the centre line) to space.
+    pub fn to_space(&self, s: f64, n: f64) -> Vector<2> {
+        Rotation2::new(self.angle) * Vector::<2>::new(s, n)
+    }
+
+    /// Channel coordinates (s, n) of a point.
+    pub fn to_channel(&self, x: &Vector<2>) -> (f64, f64) {
+        let l = Rotation2::new(-self.angle) * x;
+        (l[0], l[1])
+    }
+}
+
+/// Steady analytic velocity along the channel at distance n from the centre line.
+pub fn analytic(n: f64) -> f64 {
+    let y = 2.0 * n / W;
+    U_MAX * (1.0 - y * y).max(0.0)
+}
+
+/// Bookkeeping handle of the strategy in use.
+pub enum Stats {
+    /// Periodic: no inflow or outflow.
+    None,
+    /// Planes.
+    Planes(Arc<Mutex<PlanesStats>>),
+    /// Lifecycle.
+    Lifecycle(Arc<Mutex<LifecycleStats>>),
+}
+
+impl Stats {
+    /// Cumulative (mass in, mass out).
+    pub fn mass_in_out(&self) -> (f64, f64) {
+        match self {
+            Stats::None => (0.0, 0.0),
+            Stats::Planes(s) => {
+                let s = s.lock().unwrap();
+                (s.births.iter().map(|c| c.total_mass).sum(), s.deaths.iter().map(|c| c.total_mass).sum())
+            }
+            Stats::Lifecycle(s) => {
+                let s = s.lock().unwrap();
+                (s.inlets.iter().map(|c| c.total_mass).sum(), s.outlets.iter().map(|c| c.total_mass).sum())
+            }
+        }
+    }
+}
+
+/// Inlet velocity: the steady parabola about the centre line, along the channel.
+pub fn inlet_velocity(cfg: &Config) -> VelocityFn<2> {
+    profiles::parabolic_channel(Vector::<2>::zeros(), cfg.dir(), 0.5 * W, U_MAX).expect("valid profile")
+}
+
+/// Builds the channel with the chosen strategy.
+pub fn build(cfg: &Config, strategy: Strategy) -> Result<(Simulation<2, QuinticSpline>, Stats)> {
+    let dx = cfg.dx();
+    let h = dx;
+    let rho0 = 1.0;
+    let m = rho0 * dx * dx;
+    let n_len = (cfg.length / dx).round() as usize;
+    let length = n_len as f64 * dx;
+    let across: Vec<f64> = (0..cfg.n_across).map(|j| -0.5 * W + (j as f64 + 0.5) * dx).collect();
+    let mut inits = Vec::new();
+    let fluid = |s: f64, n: f64| ParticleInit::new(cfg.to_space(s, n), m, rho0, h);
+    let moving = |s: f64, n: f64| fluid(s, n).with_velocity(cfg.dir() * analytic(n));
+    let periodic = strategy == Strategy::Periodic;
+    // Inflow/outflow strategies: new-born column at s = dx/2, mothers behind, fluid after.
+    let first = if periodic { 0 } else { 1 };
+    if !cfg.empty || periodic {
+        for i in first..n_len {
+            for &n in &across {
+                inits.push(moving((i as f64 + 0.5) * dx, n));
+            }
+        }
+    }
+    // Walls along the whole channel, extended past both ends for the inlet and outlet regions.
+    let (w_lo, w_hi) = if periodic { (0, n_len as i64) } else { (-(LAYERS as i64), n_len as i64 + LAYERS as i64) };
+    for i in w_lo..w_hi {
+        for k in 0..LAYERS {
+            for side in [-1.0, 1.0] {
+                let n = side * (0.5 * W + (k as f64 + 0.5) * dx);
+                inits.push(fluid((i as f64 + 0.5) * dx, n).with_status(LifeStatus::Wall));
+            }
+        }
+    }
+    let velocity = inlet_velocity(cfg);
+    let mut builder_boundary: Option<Box<dyn sphkit::Boundary<2>>> = None;
+    let mut stats = Stats::None;
+    // A Lennard-Jones wall force (strength U²) stops the slow creep of fluid into the walls at the
+    // inlet corners, where births disturb the pressure field.
+    let mut params = SolverParams {
+        wall_repulsion: Some(sphkit::WallRepulsion { strength: U_MAX * U_MAX, cutoff: 1.0 }),
+        ..Default::default()
+    };
+    match strategy {
+        Strategy::Periodic => {
+            params.body_force = cfg.dir() * (8.0 * NU * U_MAX / (W * W));
+            if cfg.angle != 0.0 {
+                return Err(sphkit::SphError::IncompatibleBoundary {
+                    boundary: "periodic".into(),
+                    reason: "the periodic box is axis-aligned; an oblique channel cannot wrap".into(),
+                });
+            }
+            builder_boundary = Some(Box::new(Periodic::along(0, 0.0, length)?));
+        }
+        Strategy::Planes | Strategy::Lifecycle => {
+            for &n in &across {
+                let x0 = cfg.to_space(0.5 * dx, n);
+                inits.push(
+                    ParticleInit::new(x0, m, rho0, h)
+                        .with_status(LifeStatus::NewBorn)
+                        .with_velocity(velocity(&x0, 0.0))
+                        .with_group(0),
+                );
+            }
+            // Mothers: LAYERS columns behind the new-borns. Their h sets the birth spacing:
+            // the nearest is dx behind, so h_m = (dx + dx) / support.
+            let h_m = Lifecycle::<2>::mother_h_for_spacing(dx, dx, 3.0);
+            for k in 0..LAYERS {
+                for &n in &across {
+                    let x = cfg.to_space(-(k as f64 + 0.5) * dx, n);
+                    inits.push(ParticleInit::new(x, m, rho0, h_m).with_status(LifeStatus::Mother).with_group(0));
+                }
+            }
+            if strategy == Strategy::Lifecycle {
+                // Killers: one column at the outlet, small h so that they form a thin barrier.
+                for &n in &across {
+                    let x = cfg.to_space(length, n);
+                    inits.push(ParticleInit::new(x, m, rho0, 0.3 * dx).with_status(LifeStatus::Killer).with_group(1));
+                }
+                let lc = Lifecycle::new()
+                    .inlet(0, Inlet::new("inlet", velocity.clone(), rho0))
+                    .outlet(1, Outlet::new("outlet").with_pressure(0.0));
+                stats = Stats::Lifecycle(lc.stats());
+                builder_boundary = Some(Box::new(lc));
+            } else {
+                let planes = Planes::new()
+                    .birth(BirthPlane::new(cfg.to_space(1.5 * dx, 0.0), cfg.dir(), 0, velocity.clone(), rho0)?)
+                    .death(DeathPlane::new(cfg.to_space(length, 0.0), cfg.dir())?);
+                stats = Stats::Planes(planes.stats());
+                builder_boundary = Some(Box::new(planes));
+            }
+        }
+    }
+    let mut builder = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
+        .material(NewtonianFluid::new(rho0, C0, rho0 * NU)?)
+        .params(params);
+    if let Some(b) = builder_boundary {
+        builder = builder.boxed_boundary(b);
+    }
+    Ok((builder.build()?, stats))
+}
+
+/// Samples taken over a run.
+#[derive(Debug, Clone, Default)]
+pub struct Samples {
+    /// (time, fluid particle count, store capacity) per sample.
+    pub counts: Vec<(f64, usize, usize)>,
+    /// (time, mass in, mass out) per sample.
+    pub mass: Vec<(f64, f64, f64)>,
+    /// Time-averaged velocity along the channel per layer across, over the sampling window.
+    pub profile: Vec<(f64, f64)>,
+    /// Fluid particles found beyond the first wall layer, summed over samples.
+    pub through_wall: usize,
+}
+
+/// Fluid particles (adult, new-born, dying).
+pub fn fluid_count(sim: &Simulation<2, QuinticSpline>) -> usize {
+    let p = sim.particles();
+    p.alive_indices().filter(|&i| p.status()[i].is_fluid_like()).count()
+}
+
+/// Runs to `t_end`, sampling every `every` from `t_sample` on.
+pub fn run(
+    cfg: &Config,
+    strategy: Strategy,
+    t_end: f64,
+    t_sample: f64,
+    every: f64,
+) -> Result<(Simulation<2, QuinticSpline>, Samples)> {
+    let (mut sim, stats) = build(cfg, strategy)?;
+    let dx = cfg.dx();
+    let mut out = Samples::default();
+    let mut sum = vec![0.0; cfg.n_across];
+    let mut cnt = vec![0usize; cfg.n_across];
+    let mut t = 0.0;
+    let n_len = (cfg.length / dx).round();
+    while t < t_end - 1e-9 {
+        t = (t + every).min(t_end);
+        sim.run_until(t)?;
+        let p = sim.particles();
+        for i in p.alive_indices() {
+            if p.status()[i] != LifeStatus::Adult {
+                continue;
+            }
+            let (s, n) = cfg.to_channel(&p.pos()[i]);
+            if n.abs() > 0.5 * W + 0.5 * dx {
+                out.through_wall += 1;
+            }
+            // Profile over the middle half of the channel, away from inlet and outlet.
+            if t >= t_sample && s > 0.25 * n_len * dx && s < 0.75 * n_len * dx {
+                let j = (((n + 0.5 * W) / dx).floor().max(0.0) as usize).min(cfg.n_across - 1);
+                sum[j] += (p.vel()[i]).dot(&cfg.dir());
+                cnt[j] += 1;
+            }
+        }
+        out.counts.push((t, fluid_count(&sim), sim.particles().len()));
+        let (mi, mo) = stats.mass_in_out();
+        out.mass.push((t, mi, mo));
+    }
+    out.profile =
+        (0..cfg.n_across).map(|j| (-0.5 * W + (j as f64 + 0.5) * dx, sum[j] / cnt[j].max(1) as f64)).collect();
+    Ok((sim, out))
+}
+
+/// Largest |u − u_exact| / u_max over the profile.
+pub fn profile_error(profile: &[(f64, f64)]) -> f64 {
+    profile.iter().map(|&(n, u)| (u - analytic(n)).abs() / U_MAX).fold(0.0, f64::max)
+}
