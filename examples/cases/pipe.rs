@@ -1,0 +1,91 @@
+//! A straight 3D pipe with a lifecycle inlet (mothers and new-borns on a disc) and outlet
+//! (killers on a disc), shared by the `lifecycle_3d` example and the dimension tests.
+//!
+//! Non-dimensional: radius R = 0.5, ν = 0.1, ρ0 = 1, centreline velocity 1 of the parabolic
+//! (Poiseuille) inlet profile.
+
+#![allow(dead_code)]
+
+use sphkit::geometry::lattice;
+use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};
+use sphkit_boundaries::profiles;
+use sphkit_boundaries::{Inlet, Lifecycle, LifecycleStats, Outlet};
+use sphkit_kernels::QuinticSpline;
+use sphkit_materials::NewtonianFluid;
+use std::sync::{Arc, Mutex};
+
+/// Pipe radius.
+pub const R: f64 = 0.5;
+/// Kinematic viscosity.
+pub const NU: f64 = 0.1;
+/// Centreline inlet velocity.
+pub const U_MAX: f64 = 1.0;
+/// Sound speed.
+pub const C0: f64 = 10.0;
+
+/// Steady Poiseuille velocity at distance r from the axis.
+pub fn analytic(r: f64) -> f64 {
+    U_MAX * (1.0 - (r / R).powi(2)).max(0.0)
+}
+
+/// Distance from the pipe axis (the x axis).
+pub fn radius(x: &Vector<3>) -> f64 {
+    (x[1] * x[1] + x[2] * x[2]).sqrt()
+}
+
+/// Builds a pipe of `length` with `n_radius` particles per radius, empty or pre-filled with the
+/// steady profile.
+pub fn build(
+    n_radius: usize,
+    length: f64,
+    empty: bool,
+) -> Result<(Simulation<3, QuinticSpline>, Arc<Mutex<LifecycleStats>>)> {
+    let dx = R / n_radius as f64;
+    let (h, rho0) = (dx, 1.0);
+    let m = rho0 * dx.powi(3);
+    let layers = 3.0 * dx;
+    let n_len = (length / dx).round();
+    let length = n_len * dx;
+    let velocity = profiles::parabolic_pipe(Vector::<3>::zeros(), Vector::<3>::new(1.0, 0.0, 0.0), R, U_MAX)?;
+    let h_m = Lifecycle::<3>::mother_h_for_spacing(dx, dx, 3.0);
+    let mut inits = Vec::new();
+    let b = R + layers;
+    for x in lattice(Vector::<3>::new(-layers, -b, -b), Vector::<3>::new(length + layers, b, b), dx) {
+        let r = radius(&x);
+        if r >= R {
+            if r < R + layers {
+                inits.push(ParticleInit::new(x, m, rho0, h).with_status(LifeStatus::Wall));
+            }
+        } else if x[0] < 0.0 {
+            inits.push(ParticleInit::new(x, m, rho0, h_m).with_status(LifeStatus::Mother).with_group(0));
+        } else if x[0] < dx {
+            inits.push(
+                ParticleInit::new(x, m, rho0, h)
+                    .with_status(LifeStatus::NewBorn)
+                    .with_velocity(velocity(&x, 0.0))
+                    .with_group(0),
+            );
+        } else if x[0] < length && !empty {
+            inits.push(ParticleInit::new(x, m, rho0, h).with_velocity(velocity(&x, 0.0)));
+        }
+    }
+    // Killers on the outlet disc, at the lattice positions of the cross-section.
+    for x in lattice(Vector::<3>::new(length, -R, -R), Vector::<3>::new(length + dx, R, R), dx) {
+        if radius(&x) < R {
+            let x = Vector::<3>::new(length, x[1], x[2]);
+            inits.push(ParticleInit::new(x, m, rho0, 0.3 * dx).with_status(LifeStatus::Killer).with_group(1));
+        }
+    }
+    let lc = Lifecycle::new().inlet(0, Inlet::new("inlet", velocity, rho0)).outlet(1, Outlet::new("outlet"));
+    let stats = lc.stats();
+    let params = SolverParams {
+        wall_repulsion: Some(sphkit::WallRepulsion { strength: U_MAX * U_MAX, cutoff: 1.0 }),
+        ..Default::default()
+    };
+    let sim = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
+        .material(NewtonianFluid::new(rho0, C0, rho0 * NU)?)
+        .boundary(lc)
+        .params(params)
+        .build()?;
+    Ok((sim, stats))
+}

@@ -1,0 +1,171 @@
+//! The lifecycle boundary runs in 1D, 2D and 3D with the same code, and the mothers' smoothing
+//! length sets the birth spacing: over 100 births the spacing along the flow is within 5 % of dx.
+
+#[path = "../examples/cases/pipe.rs"]
+mod pipe;
+
+use sphkit::{LifeStatus, ParticleInit, Particles, SimulationBuilder, SolverParams, Vector};
+use sphkit_boundaries::{profiles, Inlet, Lifecycle, Outlet};
+use sphkit_kernels::QuinticSpline;
+use sphkit_materials::NewtonianFluid;
+
+/// A tube along axis 0 with uniform inflow `u`, pre-filled, open (no walls) across; in 2D and 3D
+/// the transverse axes are periodic so that the tube is an infinite slab.
+fn tube<const D: usize>(
+    u: f64,
+    n_len: usize,
+) -> (sphkit::Simulation<D, QuinticSpline>, std::sync::Arc<std::sync::Mutex<sphkit_boundaries::LifecycleStats>>, f64) {
+    let dx = 0.1;
+    let width = 7;
+    let mut inits = Vec::new();
+    let mut dir = Vector::<D>::zeros();
+    dir[0] = 1.0;
+    let h_m = Lifecycle::<D>::mother_h_for_spacing(dx, dx, 3.0);
+    let cells: Vec<Vec<f64>> = if D == 1 {
+        vec![vec![]]
+    } else {
+        let c: Vec<f64> = (0..width).map(|j| (j as f64 + 0.5) * dx).collect();
+        if D == 2 {
+            c.iter().map(|&y| vec![y]).collect()
+        } else {
+            c.iter().flat_map(|&y| c.iter().map(move |&z| vec![y, z])).collect()
+        }
+    };
+    let at = |s: f64, t: &Vec<f64>| {
+        let mut x = Vector::<D>::zeros();
+        x[0] = s;
+        for (k, v) in t.iter().enumerate() {
+            x[k + 1] = *v;
+        }
+        x
+    };
+    for t in &cells {
+        for k in 0..3 {
+            inits.push(
+                ParticleInit::new(at(-(k as f64 + 0.5) * dx, t), dx.powi(D as i32), 1.0, h_m)
+                    .with_status(LifeStatus::Mother)
+                    .with_velocity(dir * u)
+                    .with_group(0),
+            );
+        }
+        inits.push(
+            ParticleInit::new(at(0.5 * dx, t), dx.powi(D as i32), 1.0, dx)
+                .with_status(LifeStatus::NewBorn)
+                .with_velocity(dir * u)
+                .with_group(0),
+        );
+        for i in 1..n_len {
+            inits.push(
+                ParticleInit::new(at((i as f64 + 0.5) * dx, t), dx.powi(D as i32), 1.0, dx).with_velocity(dir * u),
+            );
+        }
+        inits.push(
+            ParticleInit::new(at(n_len as f64 * dx, t), dx.powi(D as i32), 1.0, 0.3 * dx)
+                .with_status(LifeStatus::Killer)
+                .with_group(1),
+        );
+    }
+    let lc = Lifecycle::new().inlet(0, Inlet::new("in", profiles::uniform(dir * u), 1.0)).outlet(1, Outlet::new("out"));
+    let stats = lc.stats();
+    let mut b = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
+        .material(NewtonianFluid::new(1.0, 10.0 * u, 0.01).unwrap())
+        .boundary(lc)
+        .params(SolverParams::default());
+    if D > 1 {
+        let mut lo = Vector::<D>::repeat(0.0);
+        let mut hi = Vector::<D>::repeat(width as f64 * dx);
+        lo[0] = -1.0;
+        hi[0] = 1.0;
+        let mut axes = [true; D];
+        axes[0] = false;
+        b = b.boundary(sphkit_boundaries::Periodic::new(lo, hi, axes).unwrap());
+    }
+    (b.build().unwrap(), stats, dx)
+}
+
+fn spacing_and_balance<const D: usize>() {
+    let u = 1.0;
+    let (mut sim, stats, dx) = tube::<D>(u, 8);
+    let mut birth_times = Vec::new();
+    let mut deaths_at_100 = None;
+    while birth_times.len() < 101 {
+        sim.step().unwrap();
+        let s = stats.lock().unwrap();
+        if s.inlets[0].step_count > 0 {
+            birth_times.push(sim.time());
+        }
+        if birth_times.len() == 1 && deaths_at_100.is_none() {
+            deaths_at_100 = Some(s.outlets[0].total_mass);
+        }
+    }
+    let worst = birth_times.windows(2).map(|w| (u * (w[1] - w[0]) - dx).abs() / dx).fold(0.0, f64::max);
+    let mean = u * (birth_times[100] - birth_times[0]) / 100.0;
+    let s = stats.lock().unwrap();
+    let mass_in = s.inlets[0].total_mass;
+    let mass_out = s.outlets[0].total_mass;
+    println!(
+        "D={D}: 100 births, mean spacing {:.4} dx, worst {:.2} % off; mass in {mass_in:.3} out {mass_out:.3}; {} fluid",
+        mean / dx,
+        100.0 * worst,
+        sim.particles().alive_indices().filter(|&i| sim.particles().status()[i].is_fluid_like()).count()
+    );
+    assert!(worst < 0.05, "D={D}: birth spacing off by {:.2} % of dx", 100.0 * worst);
+    // In plug flow every birth is matched by a death at the outlet, row for row.
+    let per_row = if D == 1 { 1.0 } else { 7f64.powi(D as i32 - 1) };
+    assert!(
+        (mass_in - mass_out).abs() <= 2.0 * per_row * dx.powi(D as i32) + 1e-12,
+        "D={D}: mass in {mass_in} vs out {mass_out}"
+    );
+}
+
+#[test]
+fn lifecycle_1d_birth_spacing_and_balance() {
+    spacing_and_balance::<1>();
+}
+
+#[test]
+fn lifecycle_2d_birth_spacing_and_balance() {
+    spacing_and_balance::<2>();
+}
+
+#[test]
+fn lifecycle_3d_birth_spacing_and_balance() {
+    spacing_and_balance::<3>();
+}
+
+#[test]
+fn lifecycle_3d_pipe_flows_through() {
+    let (mut sim, stats) = pipe::build(4, 2.0, false).unwrap();
+    let dx = pipe::R / 4.0;
+    let mut counts = Vec::new();
+    let mut through_wall = 0;
+    let mut window = None;
+    for k in 1..=16 {
+        sim.run_until(0.25 * k as f64).unwrap();
+        let p = sim.particles();
+        through_wall += p
+            .alive_indices()
+            .filter(|&i| p.status()[i] == LifeStatus::Adult && pipe::radius(&p.pos()[i]) > pipe::R + 0.5 * dx)
+            .count();
+        counts.push(p.alive_indices().filter(|&i| p.status()[i].is_fluid_like()).count());
+        if k == 8 {
+            window = Some(stats.lock().unwrap().clone());
+        }
+    }
+    let (w0, w1) = (window.unwrap(), stats.lock().unwrap().clone());
+    let mass_in = w1.inlets[0].total_mass - w0.inlets[0].total_mass;
+    let mass_out = w1.outlets[0].total_mass - w0.outlets[0].total_mass;
+    let late = &counts[8..];
+    let (mn, mx) = (late.iter().min().unwrap(), late.iter().max().unwrap());
+    println!("3D pipe: mass in {mass_in:.4} out {mass_out:.4}, fluid count {mn}..{mx}, through wall {through_wall}");
+    assert_eq!(through_wall, 0);
+    assert!(mass_in > 0.0 && ((mass_in - mass_out) / mass_in).abs() < 0.05, "mass in {mass_in} vs out {mass_out}");
+    // Births and deletions come a cross-section at a time (one row of new-borns, about 50 here,
+    // 6 % of the fluid), so the count is stable when it stays within one row and does not drift.
+    let row = sim.particles().count_status(LifeStatus::NewBorn);
+    assert!(mx - mn <= row, "fluid count {mn}..{mx} varies by more than a row of {row}");
+    let (a, b) = late.split_at(late.len() / 2);
+    let drift =
+        (b.iter().sum::<usize>() as f64 / b.len() as f64) / (a.iter().sum::<usize>() as f64 / a.len() as f64) - 1.0;
+    assert!(drift.abs() < 0.02, "fluid count drifts by {:.1} %", 100.0 * drift);
+}
