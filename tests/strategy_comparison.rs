@@ -55,7 +55,7 @@ fn straight_channel_with_each_strategy() {
     let cfg = Config::new(16);
     let mut profiles = Vec::new();
     for strategy in [Strategy::Periodic, Strategy::Planes, Strategy::Lifecycle] {
-        let (_, s) = channel::run(&cfg, strategy, T_END, T_HALF, 0.25).unwrap();
+        let (_, s) = channel::run(&cfg, strategy, T_END, T_HALF, 0.25, |_, _| Ok(())).unwrap();
         profiles.push((strategy, check_run(&format!("{strategy:?}"), &s)));
     }
     for a in 0..3 {
@@ -72,8 +72,8 @@ fn oblique_lifecycle_channel_delivers_the_same_profile() {
     let aligned = Config::new(16);
     let mut oblique = Config::new(16);
     oblique.angle = 30f64.to_radians();
-    let (_, a) = channel::run(&aligned, Strategy::Lifecycle, T_END, T_HALF, 0.25).unwrap();
-    let (_, o) = channel::run(&oblique, Strategy::Lifecycle, T_END, T_HALF, 0.25).unwrap();
+    let (_, a) = channel::run(&aligned, Strategy::Lifecycle, T_END, T_HALF, 0.25, |_, _| Ok(())).unwrap();
+    let (_, o) = channel::run(&oblique, Strategy::Lifecycle, T_END, T_HALF, 0.25, |_, _| Ok(())).unwrap();
     let pa = check_run("lifecycle, aligned", &a);
     let po = check_run("lifecycle, 30° to the x axis", &o);
     let d = pa.iter().zip(&po).map(|(x, y)| (x.1 - y.1).abs()).fold(0.0, f64::max);

@@ -242,13 +242,15 @@ pub fn fluid_count(sim: &Simulation<2, QuinticSpline>) -> usize {
     p.alive_indices().filter(|&i| p.status()[i].is_fluid_like()).count()
 }
 
-/// Runs to `t_end`, sampling every `every` from `t_sample` on.
+/// Runs to `t_end`, sampling every `every` (the profile from `t_sample` on) and calling
+/// `on_sample` after each sample.
 pub fn run(
     cfg: &Config,
     strategy: Strategy,
     t_end: f64,
     t_sample: f64,
     every: f64,
+    mut on_sample: impl FnMut(&Simulation<2, QuinticSpline>, &Samples) -> Result<()>,
 ) -> Result<(Simulation<2, QuinticSpline>, Samples)> {
     let (mut sim, stats) = build(cfg, strategy)?;
     let dx = cfg.dx();
@@ -279,6 +281,7 @@ pub fn run(
         out.counts.push((t, fluid_count(&sim), sim.particles().len()));
         let (mi, mo) = stats.mass_in_out();
         out.mass.push((t, mi, mo));
+        on_sample(&sim, &out)?;
     }
     out.profile =
         (0..cfg.n_across).map(|j| (-0.5 * W + (j as f64 + 0.5) * dx, sum[j] / cnt[j].max(1) as f64)).collect();

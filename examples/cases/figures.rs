@@ -1,0 +1,159 @@
+//! PNG figures for the examples (plotters, bitmap backend, text with ab_glyph).
+//!
+//! Text needs a TrueType font: DejaVu Sans from the system (or the file named by SPHKIT_FONT).
+//! Without one the figures are still drawn, only without captions and labels.
+
+#![allow(dead_code)]
+
+use std::path::Path;
+
+use plotters::prelude::*;
+use sphkit::LifeStatus;
+
+/// Colours of the reference paper's Fig. 6: wall brown, adult pink, mother blue, killer black,
+/// new-born green, dying yellow; deleted grey.
+pub fn status_colour(s: LifeStatus) -> RGBColor {
+    match s {
+        LifeStatus::Wall => RGBColor(140, 90, 40),
+        LifeStatus::Adult => RGBColor(240, 120, 180),
+        LifeStatus::Mother => RGBColor(40, 80, 220),
+        LifeStatus::Killer => RGBColor(0, 0, 0),
+        LifeStatus::NewBorn => RGBColor(30, 170, 60),
+        LifeStatus::Dying => RGBColor(235, 200, 0),
+    }
+}
+
+/// Grey for deleted particles.
+pub const DELETED: RGBColor = RGBColor(150, 150, 150);
+
+/// Registers a font for captions; returns whether text can be drawn.
+pub fn font_available() -> bool {
+    use std::sync::OnceLock;
+    static OK: OnceLock<bool> = OnceLock::new();
+    *OK.get_or_init(|| {
+        let candidates = [
+            std::env::var("SPHKIT_FONT").unwrap_or_default(),
+            "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf".to_string(),
+            "/usr/share/fonts/TTF/DejaVuSans.ttf".to_string(),
+        ];
+        for c in candidates.iter().filter(|c| !c.is_empty()) {
+            if let Ok(bytes) = std::fs::read(c) {
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
+                    return true;
+                }
+            }
+        }
+        false
+    })
+}
+
+fn err(e: impl std::fmt::Display) -> sphkit::SphError {
+    sphkit::SphError::Output(e.to_string())
+}
+
+/// A scatter plot of coloured points (particles), equal axis scales, with a caption and legend.
+pub fn scatter(
+    path: &Path,
+    caption: &str,
+    points: &[(f64, f64, RGBColor)],
+    x: (f64, f64),
+    y: (f64, f64),
+    width: u32,
+    legend: &[(&str, RGBColor)],
+    marker: u32,
+) -> sphkit::Result<()> {
+    let text = font_available();
+    let aspect = (y.1 - y.0) / (x.1 - x.0);
+    let height = ((width as f64 * aspect) as u32 + if text { 90 } else { 20 }).max(120);
+    let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut b = ChartBuilder::on(&root);
+    b.margin(10);
+    if text {
+        b.caption(caption, ("sans-serif", 20)).x_label_area_size(30).y_label_area_size(45);
+    }
+    let mut chart = b.build_cartesian_2d(x.0..x.1, y.0..y.1).map_err(err)?;
+    if text {
+        chart.configure_mesh().disable_mesh().draw().map_err(err)?;
+    }
+    chart.draw_series(points.iter().map(|&(px, py, c)| Circle::new((px, py), marker, c.filled()))).map_err(err)?;
+    if text {
+        for (k, (name, c)) in legend.iter().enumerate() {
+            let c = *c;
+            chart
+                .draw_series(std::iter::once(Circle::new((x.0, y.0), 0, c.filled())))
+                .map_err(err)?
+                .label(name.to_string())
+                .legend(move |(lx, ly)| Circle::new((lx, ly), 4, c.filled()));
+            let _ = k;
+        }
+        if !legend.is_empty() {
+            chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
+        }
+    }
+    root.present().map_err(err)
+}
+
+/// Line plot of several series, with points for the second kind (e.g. SPH samples vs analytic).
+pub fn lines(
+    path: &Path,
+    caption: &str,
+    x_label: &str,
+    y_label: &str,
+    curves: &[(&str, Vec<(f64, f64)>, RGBColor)],
+    dots: &[(&str, Vec<(f64, f64)>, RGBColor)],
+) -> sphkit::Result<()> {
+    let text = font_available();
+    let all = curves.iter().chain(dots.iter()).flat_map(|c| c.1.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for &(x, y) in all {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    let pad = 0.05 * (y1 - y0).max(1e-12);
+    let root = BitMapBackend::new(path, (800, 520)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut b = ChartBuilder::on(&root);
+    b.margin(15);
+    if text {
+        b.caption(caption, ("sans-serif", 20)).x_label_area_size(40).y_label_area_size(60);
+    }
+    let mut chart = b.build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad)).map_err(err)?;
+    if text {
+        chart.configure_mesh().x_desc(x_label).y_desc(y_label).draw().map_err(err)?;
+    }
+    for (name, pts, c) in curves {
+        let c = *c;
+        let s = chart.draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2))).map_err(err)?;
+        if text {
+            s.label(name.to_string())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        }
+    }
+    for (name, pts, c) in dots {
+        let c = *c;
+        let s = chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled()))).map_err(err)?;
+        if text {
+            s.label(name.to_string()).legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
+        }
+    }
+    if text {
+        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
+    }
+    root.present().map_err(err)
+}
+
+/// The legend entries for the paper's status colours.
+pub fn status_legend() -> Vec<(&'static str, RGBColor)> {
+    vec![
+        ("wall", status_colour(LifeStatus::Wall)),
+        ("mother", status_colour(LifeStatus::Mother)),
+        ("new-born", status_colour(LifeStatus::NewBorn)),
+        ("adult", status_colour(LifeStatus::Adult)),
+        ("dying", status_colour(LifeStatus::Dying)),
+        ("killer", status_colour(LifeStatus::Killer)),
+    ]
+}
