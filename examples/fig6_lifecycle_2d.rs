@@ -75,7 +75,7 @@ fn snapshot(
         &pts,
         (-4.0 * dx, cfg.length + 4.0 * dx),
         (-0.5 * channel::W - 4.0 * dx, 0.5 * channel::W + 4.0 * dx),
-        1400,
+        (1400, 0),
         &figures::status_legend(),
         if cfg.n_across > 20 { 2 } else { 3 },
     )

@@ -258,10 +258,11 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         self.deaths.clear();
         for i in p.alive_indices() {
             match p.status()[i] {
-                LifeStatus::NewBorn if self.inlet_index(p.group()[i]).is_some() => {
-                    if contact(p, nl, ctx.support, ctx.periodic, i, LifeStatus::Mother).is_none() {
-                        self.copies.push(i);
-                    }
+                LifeStatus::NewBorn
+                    if self.inlet_index(p.group()[i]).is_some()
+                        && contact(p, nl, ctx.support, ctx.periodic, i, LifeStatus::Mother).is_none() =>
+                {
+                    self.copies.push(i);
                 }
                 LifeStatus::Adult => {
                     if let Some(k) = contact(p, nl, ctx.support, ctx.periodic, i, LifeStatus::Killer) {
@@ -270,11 +271,9 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
                         }
                     }
                 }
-                LifeStatus::Dying => {
-                    if contact(p, nl, ctx.support, ctx.periodic, i, LifeStatus::Killer).is_none() {
-                        if let Some(o) = self.outlet_index(p.group()[i]) {
-                            self.deaths.push((i, o));
-                        }
+                LifeStatus::Dying if contact(p, nl, ctx.support, ctx.periodic, i, LifeStatus::Killer).is_none() => {
+                    if let Some(o) = self.outlet_index(p.group()[i]) {
+                        self.deaths.push((i, o));
                     }
                 }
                 _ => {}

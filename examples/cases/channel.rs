@@ -156,7 +156,7 @@ pub fn build(cfg: &Config, strategy: Strategy) -> Result<(Simulation<2, QuinticS
         }
     }
     let velocity = inlet_velocity(cfg);
-    let mut builder_boundary: Option<Box<dyn sphkit::Boundary<2>>> = None;
+    let builder_boundary: Option<Box<dyn sphkit::Boundary<2>>>;
     let mut stats = Stats::None;
     // A Lennard-Jones wall force (strength U²) stops the slow creep of fluid into the walls at the
     // inlet corners, where births disturb the pressure field.

@@ -52,20 +52,31 @@ fn err(e: impl std::fmt::Display) -> sphkit::SphError {
     sphkit::SphError::Output(e.to_string())
 }
 
-/// A scatter plot of coloured points (particles), equal axis scales, with a caption and legend.
+/// A named data series: label, points, colour.
+pub type Series<'a> = (&'a str, Vec<(f64, f64)>, RGBColor);
+
+/// A scatter plot of coloured points (particles) with a caption and legend; `size.1 = 0` keeps
+/// equal axis scales.
+#[allow(clippy::too_many_arguments)] // a plotting call: every argument is one visible choice
 pub fn scatter(
     path: &Path,
     caption: &str,
     points: &[(f64, f64, RGBColor)],
     x: (f64, f64),
     y: (f64, f64),
-    width: u32,
+    size: (u32, u32),
     legend: &[(&str, RGBColor)],
     marker: u32,
 ) -> sphkit::Result<()> {
     let text = font_available();
-    let aspect = (y.1 - y.0) / (x.1 - x.0);
-    let height = ((width as f64 * aspect) as u32 + if text { 90 } else { 20 }).max(120);
+    // Height 0: equal axis scales (particle pictures); otherwise as given (x–t diagrams).
+    let (width, height) = size;
+    let height = if height > 0 {
+        height
+    } else {
+        let aspect = (y.1 - y.0) / (x.1 - x.0);
+        ((width as f64 * aspect) as u32 + if text { 90 } else { 20 }).max(120)
+    };
     let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let mut b = ChartBuilder::on(&root);
@@ -101,8 +112,8 @@ pub fn lines(
     caption: &str,
     x_label: &str,
     y_label: &str,
-    curves: &[(&str, Vec<(f64, f64)>, RGBColor)],
-    dots: &[(&str, Vec<(f64, f64)>, RGBColor)],
+    curves: &[Series<'_>],
+    dots: &[Series<'_>],
 ) -> sphkit::Result<()> {
     let text = font_available();
     let all = curves.iter().chain(dots.iter()).flat_map(|c| c.1.iter());
