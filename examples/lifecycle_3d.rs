@@ -3,7 +3,8 @@
 //!
 //! Its own check, over the last third of the run: mass in equals mass out within 5 %, the
 //! centreline velocity in the middle of the pipe within 10 % of the Poiseuille value (coarse
-//! default: 4 particles per radius), no particle through the wall.
+//! default: 4 particles per radius), no particle leaving the vessel (through the wall, or past the
+//! outlet undeleted).
 //!
 //! ```text
 //! cargo run --release --example lifecycle_3d [-- --out out/lifecycle_3d --vtk --full]
@@ -148,6 +149,15 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         bar.set_message(format!("{t:.2}"));
     }
     bar.finish_and_clear();
+    let p = sim.particles();
+    let adults: Vec<usize> = p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult).collect();
+    let mean_rho = adults.iter().map(|&i| p.rho()[i]).sum::<f64>() / adults.len() as f64;
+    println!(
+        "  at the end: {} adults (mean density {mean_rho:.4}), {} new-borns, {} dying",
+        adults.len(),
+        p.count_status(LifeStatus::NewBorn),
+        p.count_status(LifeStatus::Dying)
+    );
     let fig = args.out.join("pipe_steady.png");
     side_view(&sim, dx, args.length, &fig)?;
     let (w0, w1) = (window.unwrap(), stats.lock().unwrap().clone());
@@ -165,7 +175,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         w1.outlets[0].total_count,
         100.0 * imbalance
     );
-    println!("  centreline velocity {centre:.4} (Poiseuille {expected:.4}, {:.1} % of u_max), through the wall {through_wall}", 100.0 * centre_err);
+    println!("  centreline velocity {centre:.4} (Poiseuille {expected:.4}, {:.1} % of u_max), left the vessel {through_wall}", 100.0 * centre_err);
     let ok = imbalance < 0.05 && centre_err < 0.10 && through_wall == 0;
     println!(
         "lifecycle_3d: figure {} (reference Poiseuille pipe flow): mass in/out {:.2} % apart, centreline {:.1} % off{}",

@@ -28,6 +28,12 @@ pub fn analytic(r: f64) -> f64 {
     U_MAX * (1.0 - (r / R).powi(2)).max(0.0)
 }
 
+/// Whether a fluid particle has left the vessel: through the wall, or out of either open end
+/// past the wall layers (undeleted).
+pub fn escaped(x: &Vector<3>, dx: f64, length: f64) -> bool {
+    radius(x) > R + 0.5 * dx || x[0] < -3.0 * dx || x[0] > length + 3.0 * dx
+}
+
 /// Distance from the pipe axis (the x axis).
 pub fn radius(x: &Vector<3>) -> f64 {
     (x[1] * x[1] + x[2] * x[2]).sqrt()
@@ -69,17 +75,32 @@ pub fn build(
             inits.push(ParticleInit::new(x, m, rho0, h).with_velocity(velocity(&x, 0.0)));
         }
     }
-    // Killers on the outlet disc, at the lattice positions of the cross-section.
+    // Killers on the outlet disc: at the lattice positions of the cross-section, plus a ring
+    // half a spacing inside the wall so that fluid drifting between the outermost lanes and the
+    // wall cannot slip past the barrier.
+    let h_k = 0.3 * dx;
     for x in lattice(Vector::<3>::new(length, -R, -R), Vector::<3>::new(length + dx, R, R), dx) {
         if radius(&x) < R {
             let x = Vector::<3>::new(length, x[1], x[2]);
-            inits.push(ParticleInit::new(x, m, rho0, 0.3 * dx).with_status(LifeStatus::Killer).with_group(1));
+            inits.push(ParticleInit::new(x, m, rho0, h_k).with_status(LifeStatus::Killer).with_group(1));
         }
+    }
+    let ring = R - 0.5 * dx;
+    let n_ring = (2.0 * std::f64::consts::PI * ring / (0.5 * dx)).ceil() as usize;
+    for k in 0..n_ring {
+        let a = 2.0 * std::f64::consts::PI * k as f64 / n_ring as f64;
+        let x = Vector::<3>::new(length, ring * a.cos(), ring * a.sin());
+        inits.push(ParticleInit::new(x, m, rho0, h_k).with_status(LifeStatus::Killer).with_group(1));
     }
     let lc = Lifecycle::new().inlet(0, Inlet::new("inlet", velocity, rho0)).outlet(1, Outlet::new("outlet"));
     let stats = lc.stats();
     let params = SolverParams {
         wall_repulsion: Some(sphkit::WallRepulsion { strength: U_MAX * U_MAX, cutoff: 1.0 }),
+        // Filling from empty, the continuity density near the inlet grows noisy and the fluid
+        // piles up there (measured: 40 % more particles than lattice sites, a 13 % mass
+        // imbalance between inlet and outlet at t = 20); a Shepard re-initialisation every 20
+        // steps removes the noise (1.2 % imbalance).
+        shepard_every: 20,
         ..Default::default()
     };
     let sim = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)

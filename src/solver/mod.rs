@@ -395,6 +395,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         if let Some(shift) = self.params.particle_shifting {
             self.shift_particles(shift, dt);
         }
+        if self.params.shepard_every > 0 && (self.step + 1).is_multiple_of(self.params.shepard_every) {
+            self.shepard_density();
+        }
         self.forces();
         self.kick(0.5 * dt);
         self.prescribe();
@@ -439,6 +442,39 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 }
             },
         );
+    }
+
+    fn shepard_density(&mut self) {
+        let kernel = &self.kernel;
+        let pb = self.periodic;
+        let nl = &self.neighbours;
+        let shifts = &mut self.wall_scratch;
+        let p = &self.particles;
+        let (pos, rho, mass, h, status, alive) = (p.pos(), p.rho(), p.mass(), p.h(), p.status(), p.alive());
+        shifts.resize(p.len(), (0.0, 0.0));
+        shifts.par_iter_mut().enumerate().for_each(|(i, out)| {
+            *out = (rho[i], 0.0);
+            if !alive[i] || status[i] != LifeStatus::Adult {
+                return;
+            }
+            let w0 = kernel.w(0.0, h[i]);
+            let (mut num, mut den) = (mass[i] * w0, mass[i] / rho[i] * w0);
+            for &j in nl.of(i) {
+                let j = j as usize;
+                if status[j].is_marker() {
+                    continue;
+                }
+                let w = kernel.w(pb.min_image(pos[i] - pos[j]).norm(), 0.5 * (h[i] + h[j]));
+                num += mass[j] * w;
+                den += mass[j] / rho[j] * w;
+            }
+            if den > 0.0 {
+                out.0 = num / den;
+            }
+        });
+        let filtered = &*shifts;
+        let f = self.particles.fields();
+        f.rho.par_iter_mut().enumerate().for_each(|(i, r)| *r = filtered[i].0);
     }
 
     fn shift_particles(&mut self, s: ParticleShifting, dt: f64) {

@@ -54,7 +54,8 @@ pub struct WallRepulsion {
 /// Parameters of the WCSPH solver.
 ///
 /// Defaults: no body force, CFL 0.25, viscous number 0.125, force number 0.25, no cap on dt,
-/// no artificial viscosity, no density diffusion, no particle shifting, no wall repulsion, density band [0.5, 2] ρ0, sort every 25 steps.
+/// no artificial viscosity, no density diffusion, no particle shifting, no wall repulsion, no
+/// Shepard re-initialisation, density band [0.5, 2] ρ0, sort every 25 steps.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SolverParams<const D: usize> {
     /// Body force per unit mass (gravity, a driving pressure gradient).
@@ -76,6 +77,12 @@ pub struct SolverParams<const D: usize> {
     pub particle_shifting: Option<ParticleShifting>,
     /// Lennard-Jones wall repulsion; `None` switches it off.
     pub wall_repulsion: Option<WallRepulsion>,
+    /// Re-initialise the density of adults every this many steps with the Shepard-filtered
+    /// summation `ρ_i = Σ m_j W_ij / Σ (m_j/ρ_j) W_ij` (Colagrossi & Landrini 2003); 0: never.
+    /// A kernel average normalised by the particle volumes, exact for a uniform density: it
+    /// removes the density noise the continuity equation accumulates when particles are born,
+    /// deleted, or fill an empty vessel.
+    pub shepard_every: u64,
     /// Sane band for `ρ/ρ0`: a particle outside it stops the run with [`SphError::BlowUp`].
     pub density_band: (f64, f64),
     /// Sort the particle store by cell every this many steps (0: never).
@@ -94,6 +101,7 @@ impl<const D: usize> Default for SolverParams<D> {
             density_diffusion: None,
             particle_shifting: None,
             wall_repulsion: None,
+            shepard_every: 0,
             density_band: (0.5, 2.0),
             sort_every: 25,
         }
