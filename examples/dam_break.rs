@@ -91,8 +91,8 @@ fn build<const D: usize>(dx: f64) -> sphkit::Result<Simulation<D, WendlandC2>> {
         inits.push(ParticleInit::new(x, mass, rho, h));
     }
     // Walls: bottom, left, right (and front/back in 3D), open at the top.
-    // Tall enough that the run-up on the far wall (about 1.5 H) stays inside.
-    let top = 3.0 * H;
+    // Walls up to 1.5 H: the run-up on the far wall during the first second stays below.
+    let top = 1.5 * H;
     let (zlo, zhi) = if D == 3 { (-w, depth + w) } else { (0.0, 0.0) };
     for x in lattice(corner(-w, -w, zlo), corner(TANK + w, top, zhi), dx) {
         let inside = x[0] > 0.0 && x[0] < TANK && x[1] > 0.0 && (D < 3 || (x[2] > 0.0 && x[2] < depth));
