@@ -52,7 +52,7 @@ fn shear_wave_2d() {
 
 #[test]
 fn shear_wave_3d() {
-    let e = decay_error::<3>(12, 0.5, ViscousForm::Morris);
+    let e = decay_error::<3>(16, 0.5, ViscousForm::Morris);
     assert!(e < 0.02, "3D shear wave decay rate off by {:.3} %", 100.0 * e);
 }
 

@@ -1,9 +1,13 @@
 //! Built-in materials for sphkit: a Newtonian fluid (Eqs. 9–11 of the reference paper) with a
-//! linear or Tait equation of state.
+//! linear or Tait equation of state, and a Jaumann-rate elastic solid (Eqs. 4–8).
 //!
 //! Implemented through sphkit's public [`Material`] trait only, as a user's material would be.
 
 #![warn(missing_docs)]
+
+mod elastic;
+
+pub use elastic::JaumannElastic;
 
 use serde::{Deserialize, Serialize};
 use sphkit::error::{check_non_negative, check_positive};

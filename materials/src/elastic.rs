@@ -1,0 +1,89 @@
+//! Jaumann-rate elastic solid (section 2.3 of the reference paper, Eqs. 4–8).
+
+use serde::{Deserialize, Serialize};
+use sphkit::error::check_positive;
+use sphkit::{Material, Result, SphError, Tensor};
+
+/// Linear elastic solid with the Jaumann (objective) stress rate.
+///
+/// Total stress `σ = −p I + S` (Eq. 4). The pressure comes from the linear equation of state
+/// `p = c0² (ρ − ρ0)` with the bulk sound speed `c0 = sqrt(K/ρ0)`; the deviatoric stress `S` is
+/// the particle's state, advanced with (Eq. 6)
+///
+/// `dS/dt = 2G (ε̇ − ⅓ tr(ε̇) I) + Ω S − S Ω`,
+///
+/// `ε̇ = (L + Lᵀ)/2` (Eq. 7) and `Ω = (L − Lᵀ)/2` (Eq. 8), `L = ∇v` computed by SPH. The paper
+/// prints `G` where Hooke's law `S = 2G ε_dev` needs `2G` with the strain rate of Eq. 7; the
+/// factor 2 is used here. The ⅓ is the paper's (plane strain in 2D). `S_ik Ω_jk + S_kj Ω_ik` of
+/// Eq. 6 is `Ω S − S Ω` for an antisymmetric `Ω`: it rotates the stress with the material, so a
+/// rigid rotation leaves its magnitude unchanged.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct JaumannElastic {
+    /// Reference density ρ0.
+    pub rho0: f64,
+    /// Young's modulus E.
+    pub youngs_modulus: f64,
+    /// Poisson's ratio ν.
+    pub poisson_ratio: f64,
+    /// Shear modulus G = E / (2(1 + ν)).
+    pub shear_modulus: f64,
+    /// Bulk modulus K = E / (3(1 − 2ν)).
+    pub bulk_modulus: f64,
+    /// Sound speed c0 = sqrt(K/ρ0).
+    pub c0: f64,
+}
+
+impl JaumannElastic {
+    /// From density, Young's modulus and Poisson's ratio (−1 < ν < 0.5).
+    pub fn new(rho0: f64, youngs_modulus: f64, poisson_ratio: f64) -> Result<Self> {
+        check_positive("rho0", rho0)?;
+        check_positive("youngs_modulus", youngs_modulus)?;
+        if !(poisson_ratio > -1.0 && poisson_ratio < 0.5) {
+            return Err(SphError::param("poisson_ratio", poisson_ratio, "must lie in (-1, 0.5)"));
+        }
+        let shear_modulus = youngs_modulus / (2.0 * (1.0 + poisson_ratio));
+        let bulk_modulus = youngs_modulus / (3.0 * (1.0 - 2.0 * poisson_ratio));
+        Ok(Self { rho0, youngs_modulus, poisson_ratio, shear_modulus, bulk_modulus, c0: (bulk_modulus / rho0).sqrt() })
+    }
+}
+
+impl<const D: usize> Material<D> for JaumannElastic {
+    fn name(&self) -> &str {
+        "jaumann elastic solid"
+    }
+
+    fn rest_density(&self) -> f64 {
+        self.rho0
+    }
+
+    fn sound_speed(&self) -> f64 {
+        self.c0
+    }
+
+    fn pressure(&self, rho: f64) -> f64 {
+        self.c0 * self.c0 * (rho - self.rho0)
+    }
+
+    fn density(&self, p: f64) -> f64 {
+        self.rho0 + p / (self.c0 * self.c0)
+    }
+
+    fn needs_velocity_gradient(&self) -> bool {
+        true
+    }
+
+    fn has_state(&self) -> bool {
+        true
+    }
+
+    fn extra_stress(&self, _grad_v: &Tensor<D>, state: &Tensor<D>) -> Tensor<D> {
+        *state
+    }
+
+    fn state_rate(&self, grad_v: &Tensor<D>, state: &Tensor<D>) -> Tensor<D> {
+        let eps = (grad_v + grad_v.transpose()) * 0.5;
+        let omega = (grad_v - grad_v.transpose()) * 0.5;
+        let dev = eps - Tensor::<D>::identity() * (eps.trace() / 3.0);
+        dev * (2.0 * self.shear_modulus) + omega * state - state * omega
+    }
+}
