@@ -430,10 +430,12 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let (vel, drho, dstress) = (&*f.vel, &*f.drho, &*f.dstress);
         f.pos.par_iter_mut().zip(f.rho.par_iter_mut()).zip(f.stress.par_iter_mut()).enumerate().for_each(
             |(i, ((x, r), s))| {
-                if !f.alive[i] || f.fixed[i] {
+                if !f.alive[i] {
                     return;
                 }
-                *x = pb.wrap(*x + vel[i] * dt);
+                if !f.fixed[i] {
+                    *x = pb.wrap(*x + vel[i] * dt);
+                }
                 if f.status[i].is_integrated() {
                     *r += drho[i] * dt;
                     if mat[f.material[i]].has_state {

@@ -55,7 +55,7 @@ pub struct WallRepulsion {
 ///
 /// Defaults: no body force, CFL 0.25, viscous number 0.125, force number 0.25, no cap on dt,
 /// no artificial viscosity, no density diffusion, no particle shifting, no wall repulsion, no
-/// Shepard re-initialisation, density band [0.5, 2] ρ0, sort every 25 steps.
+/// Shepard re-initialisation, no gradient correction, density band [0.5, 2] ρ0, sort every 25 steps.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SolverParams<const D: usize> {
     /// Body force per unit mass (gravity, a driving pressure gradient).
@@ -77,6 +77,11 @@ pub struct SolverParams<const D: usize> {
     pub particle_shifting: Option<ParticleShifting>,
     /// Lennard-Jones wall repulsion; `None` switches it off.
     pub wall_repulsion: Option<WallRepulsion>,
+    /// Correct the SPH velocity gradient with the inverse of the kernel's first moment,
+    /// `L = [Σ V_j (v_j − v_i) ⊗ ∇W] · [Σ V_j (x_j − x_i) ⊗ ∇W]⁻¹` (Randles & Libersky 1996), so
+    /// that it is exact for linear velocity fields even where the support is truncated: at the
+    /// free surfaces of a thin solid, whose outer fibres carry the bending stress.
+    pub gradient_correction: bool,
     /// Re-initialise the density of adults every this many steps with the Shepard-filtered
     /// summation `ρ_i = Σ m_j W_ij / Σ (m_j/ρ_j) W_ij` (Colagrossi & Landrini 2003); 0: never.
     /// A kernel average normalised by the particle volumes, exact for a uniform density: it
@@ -102,6 +107,7 @@ impl<const D: usize> Default for SolverParams<D> {
             particle_shifting: None,
             wall_repulsion: None,
             shepard_every: 0,
+            gradient_correction: false,
             density_band: (0.5, 2.0),
             sort_every: 25,
         }

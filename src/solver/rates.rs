@@ -11,7 +11,8 @@ use crate::neighbour::NeighbourList;
 use crate::status::LifeStatus;
 
 /// SPH velocity gradient `L = ∇v = Σ_j V_j (v_j − v_i) ⊗ ∇_i W_ij` (Eqs. 7–8, 11 of the reference
-/// paper), with separations shifted by `offset · (v_i − v_j)` (the midpoint configuration).
+/// paper), with separations shifted by `offset · (v_i − v_j)` (the midpoint configuration), and
+/// optionally corrected by the inverse first moment of the kernel.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn velocity_gradient<const D: usize, K: Kernel<D>>(
@@ -27,8 +28,10 @@ fn velocity_gradient<const D: usize, K: Kernel<D>>(
     h: &[f64],
     status: &[LifeStatus],
     offset: f64,
+    correct: bool,
 ) -> Tensor<D> {
     let mut l = Tensor::<D>::zeros();
+    let mut m = Tensor::<D>::zeros();
     for &j in nl.of(i) {
         let j = j as usize;
         if status[j].is_marker() {
@@ -36,7 +39,16 @@ fn velocity_gradient<const D: usize, K: Kernel<D>>(
         }
         let r = pb.min_image(pos[i] - pos[j] + (vel[i] - vel[j]) * offset);
         let gw = kernel.grad_w(&r, r.norm(), 0.5 * (h[i] + h[j]));
-        l += (seen[j] - seen[i]) * gw.transpose() * (mass[j] / rho[j]);
+        let v = mass[j] / rho[j];
+        l += (seen[j] - seen[i]) * gw.transpose() * v;
+        if correct {
+            m -= r * gw.transpose() * v;
+        }
+    }
+    if correct {
+        if let Some(inv) = m.try_inverse() {
+            return l * inv;
+        }
     }
     l
 }
@@ -50,14 +62,15 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let support = self.kernel.support();
         let pb = self.periodic;
         let delta = self.params.density_diffusion;
+        let correct = self.params.gradient_correction;
         let kernel = &self.kernel;
         let mat: &[MatInfo] = &self.mat;
         let materials = &self.materials;
         let nl = &self.neighbours;
         let any_state = mat.iter().any(|m| m.has_state);
         let f = self.particles.fields();
-        let (pos, vel, rho, mass, h, status, material, alive, fixed, state) =
-            (&*f.pos, &*f.vel, &*f.rho, f.mass, f.h, f.status, f.material, f.alive, f.fixed, &*f.stress);
+        let (pos, vel, rho, mass, h, status, material, alive, state) =
+            (&*f.pos, &*f.vel, &*f.rho, f.mass, f.h, f.status, f.material, f.alive, &*f.stress);
         // Velocity seen by neighbours: walls and mothers keep their dummy velocity from the last
         // force pass.
         let seen = &mut self.vel_seen;
@@ -71,7 +84,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         f.drho.par_iter_mut().zip(f.dstress.par_iter_mut()).enumerate().for_each(|(i, (dr, ds))| {
             *dr = 0.0;
             *ds = Tensor::zeros();
-            if !alive[i] || fixed[i] || !status[i].is_integrated() {
+            // Fixed particles keep their position, not their state: a clamped part of a solid is
+            // still strained by its free neighbours and must carry the bending stress.
+            if !alive[i] || !status[i].is_integrated() {
                 return;
             }
             let mi = &mat[material[i]];
@@ -102,7 +117,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             }
             *dr = drho;
             if any_state && mi.has_state {
-                let l = velocity_gradient(i, kernel, nl, &pb, pos, vel, seen, rho, mass, h, status, offset);
+                let l = velocity_gradient(i, kernel, nl, &pb, pos, vel, seen, rho, mass, h, status, offset, correct);
                 *ds = materials[material[i]].state_rate(&l, &state[i]);
             }
         });
@@ -117,6 +132,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let pb = self.periodic;
         let av = self.params.artificial_viscosity;
         let lj = self.params.wall_repulsion;
+        let correct = self.params.gradient_correction;
         let kernel = &self.kernel;
         let mat: &[MatInfo] = &self.mat;
         let materials = &self.materials;
@@ -196,7 +212,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 if !mat[material[i]].needs_grad {
                     return;
                 }
-                let l = velocity_gradient(i, kernel, nl, &pb, pos, vel, seen, rho, mass, h, status, 0.0);
+                let l = velocity_gradient(i, kernel, nl, &pb, pos, vel, seen, rho, mass, h, status, 0.0, correct);
                 *t = materials[material[i]].extra_stress(&l, &state[i]);
             });
         }
