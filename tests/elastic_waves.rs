@@ -1,7 +1,7 @@
 //! Jaumann elastic solid in the SPH solver: a shear wave travels at sqrt(G/ρ0) and a
 //! compressional wave at sqrt((K + 4G/3)/ρ0) (plane strain); a standing wave of each returns
 //! after one period within 1 % — a material without its deviatoric stress would carry no shear
-//! wave at all, and one with G instead of 2G a P wave 7 % slow.
+//! wave at all, and one with G instead of 2G a shear wave 29 % and a P wave 6 % slow.
 
 use std::f64::consts::PI;
 
