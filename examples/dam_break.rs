@@ -18,6 +18,9 @@
 //! and, for a physical run, the surge front stays behind the Ritter (1892) dry-bed front
 //! `a + 2 sqrt(g H) t`, the upper bound of an inviscid shallow-water wave.
 
+#[path = "cases/cli.rs"]
+mod cli;
+
 use std::time::Instant;
 
 use clap::Parser;
@@ -66,14 +69,7 @@ fn main() {
         3 => run::<3>(&args),
         d => Err(sphkit::SphError::param("dim", d as f64, "must be 2 or 3")),
     };
-    match res {
-        Ok(true) => {}
-        Ok(false) => std::process::exit(1),
-        Err(e) => {
-            eprintln!("dam_break: error: {e}");
-            std::process::exit(2);
-        }
-    }
+    cli::finish("dam_break", res);
 }
 
 fn build<const D: usize>(dx: f64) -> sphkit::Result<Simulation<D, WendlandC2>> {

@@ -16,6 +16,9 @@
 #[path = "cases/figures.rs"]
 mod figures;
 
+#[path = "cases/cli.rs"]
+mod cli;
+
 use std::path::PathBuf;
 
 use clap::Parser;
@@ -48,14 +51,7 @@ const X_DEATH: f64 = 2.0;
 
 fn main() {
     let args = Args::parse();
-    match run(&args) {
-        Ok(true) => {}
-        Ok(false) => std::process::exit(1),
-        Err(e) => {
-            eprintln!("fig5_birth_death_1d: error: {e}");
-            std::process::exit(2);
-        }
-    }
+    cli::finish("fig5_birth_death_1d", run(&args));
 }
 
 fn build(copy_once: bool) -> sphkit::Result<Simulation<1, QuinticSpline>> {

@@ -18,6 +18,9 @@ mod channel;
 #[path = "cases/figures.rs"]
 mod figures;
 
+#[path = "cases/cli.rs"]
+mod cli;
+
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -48,14 +51,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    match run(&args) {
-        Ok(true) => {}
-        Ok(false) => std::process::exit(1),
-        Err(e) => {
-            eprintln!("fig6_lifecycle_2d: error: {e}");
-            std::process::exit(2);
-        }
-    }
+    cli::finish("fig6_lifecycle_2d", run(&args));
 }
 
 fn snapshot(

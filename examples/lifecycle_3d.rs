@@ -15,6 +15,9 @@ mod figures;
 #[path = "cases/pipe.rs"]
 mod pipe;
 
+#[path = "cases/cli.rs"]
+mod cli;
+
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -49,14 +52,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    match run(&args) {
-        Ok(true) => {}
-        Ok(false) => std::process::exit(1),
-        Err(e) => {
-            eprintln!("lifecycle_3d: error: {e}");
-            std::process::exit(2);
-        }
-    }
+    cli::finish("lifecycle_3d", run(&args));
 }
 
 fn side_view(

@@ -11,6 +11,9 @@
 #[path = "cases/poiseuille.rs"]
 mod case;
 
+#[path = "cases/cli.rs"]
+mod cli;
+
 use std::io::Write;
 use std::time::Instant;
 
@@ -43,13 +46,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    match run(&args) {
-        Ok(ok) => std::process::exit(if ok { 0 } else { 1 }),
-        Err(e) => {
-            eprintln!("poiseuille: error: {e}");
-            std::process::exit(2);
-        }
-    }
+    cli::finish("poiseuille", run(&args));
 }
 
 fn run(args: &Args) -> sphkit::Result<bool> {

@@ -8,6 +8,9 @@
 #[path = "cases/taylor_green.rs"]
 mod case;
 
+#[path = "cases/cli.rs"]
+mod cli;
+
 use clap::Parser;
 use sphkit::output::VtkSeries;
 
@@ -45,14 +48,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    match run(&args) {
-        Ok(true) => {}
-        Ok(false) => std::process::exit(1),
-        Err(e) => {
-            eprintln!("taylor_green: error: {e}");
-            std::process::exit(2);
-        }
-    }
+    cli::finish("taylor_green", run(&args));
 }
 
 fn run(args: &Args) -> sphkit::Result<bool> {

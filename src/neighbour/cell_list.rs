@@ -1,6 +1,6 @@
 use rayon::prelude::*;
 
-use super::{check_box, within_support, NeighbourList, NeighbourSearch};
+use super::{check_box, for_each_index, within_support, NeighbourList, NeighbourSearch};
 use crate::boundary::PeriodicBox;
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
@@ -185,8 +185,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
             }
             let c = grid.coords(&pos[i]);
             let cands: [([u64; 3], usize); D] = std::array::from_fn(|k| grid.axis_candidates(k, c[k]));
-            let mut idx = [0usize; D];
-            loop {
+            for_each_index::<D>(std::array::from_fn(|k| cands[k].1), |idx| {
                 let cell: [u64; D] = std::array::from_fn(|k| cands[k].0[idx[k]]);
                 for &j in &this.sorted[this.cell_range(grid.key(&cell))] {
                     if j != i {
@@ -196,21 +195,8 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
                         }
                     }
                 }
-                // Odometer over the candidate cells of each axis.
-                let mut k = 0;
-                loop {
-                    if k == D {
-                        list.sort_unstable();
-                        return;
-                    }
-                    idx[k] += 1;
-                    if idx[k] < cands[k].1 {
-                        break;
-                    }
-                    idx[k] = 0;
-                    k += 1;
-                }
-            }
+            });
+            list.sort_unstable();
         });
         Ok(())
     }

@@ -1,7 +1,7 @@
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use rayon::prelude::*;
 
-use super::{check_box, within_support, NeighbourList, NeighbourSearch};
+use super::{check_box, for_each_index, within_support, NeighbourList, NeighbourSearch};
 use crate::boundary::PeriodicBox;
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
@@ -70,8 +70,7 @@ impl<const D: usize> NeighbourSearch<D> for KdTreeSearch {
                     ([0.0, 0.0], 1)
                 }
             });
-            let mut idx = [0usize; D];
-            loop {
+            for_each_index::<D>(std::array::from_fn(|k| shifts[k].1), |idx| {
                 let q: [f64; D] = std::array::from_fn(|k| pos[i][k] + shifts[k].0[idx[k]]);
                 for hit in tree.query(&q).within::<SquaredEuclidean<f64>>(r2).unsorted().execute() {
                     let j = slots[hit.item as usize];
@@ -82,21 +81,9 @@ impl<const D: usize> NeighbourSearch<D> for KdTreeSearch {
                         }
                     }
                 }
-                let mut k = 0;
-                loop {
-                    if k == D {
-                        list.sort_unstable();
-                        list.dedup();
-                        return;
-                    }
-                    idx[k] += 1;
-                    if idx[k] < shifts[k].1 {
-                        break;
-                    }
-                    idx[k] = 0;
-                    k += 1;
-                }
-            }
+            });
+            list.sort_unstable();
+            list.dedup();
         });
         Ok(())
     }

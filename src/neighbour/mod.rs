@@ -98,6 +98,28 @@ pub fn within_support(r2: f64, hi: f64, hj: f64, support: f64) -> bool {
     r2 < rc * rc
 }
 
+/// Calls `f` with every index combination `idx` with `idx[k] < lens[k]`, axis 0 fastest (the
+/// odometer over candidate cells or periodic images).
+#[inline]
+pub(crate) fn for_each_index<const D: usize>(lens: [usize; D], mut f: impl FnMut(&[usize; D])) {
+    let mut idx = [0usize; D];
+    loop {
+        f(&idx);
+        let mut k = 0;
+        loop {
+            if k == D {
+                return;
+            }
+            idx[k] += 1;
+            if idx[k] < lens[k] {
+                break;
+            }
+            idx[k] = 0;
+            k += 1;
+        }
+    }
+}
+
 /// Checks that the periodic box is large enough for minimum-image separations with cut-off `rc`.
 pub(crate) fn check_box<const D: usize>(periodic: &PeriodicBox<D>, rc: f64) -> Result<()> {
     for k in 0..D {
