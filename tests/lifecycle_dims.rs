@@ -169,3 +169,82 @@ fn lifecycle_3d_pipe_flows_through() {
         (b.iter().sum::<usize>() as f64 / b.len() as f64) / (a.iter().sum::<usize>() as f64 / a.len() as f64) - 1.0;
     assert!(drift.abs() < 0.02, "fluid count drifts by {:.1} %", 100.0 * drift);
 }
+
+/// Birth and death planes with the same generic code in 1D and 3D: births every dx of travel,
+/// each new-born copied once, every birth matched by a deletion at the death plane.
+fn planes_tube<const D: usize>() {
+    use sphkit_boundaries::{BirthPlane, DeathPlane, Planes};
+    let (dx, u) = (0.1, 1.0);
+    let mut dir = Vector::<D>::zeros();
+    dir[0] = 1.0;
+    let width = 7;
+    let cells: Vec<Vector<D>> = if D == 1 {
+        vec![Vector::<D>::zeros()]
+    } else {
+        let c: Vec<f64> = (0..width).map(|j| (j as f64 + 0.5) * dx).collect();
+        let mut out = Vec::new();
+        for &y in &c {
+            for &z in if D == 3 { c.as_slice() } else { &[0.0][..] } {
+                let mut x = Vector::<D>::zeros();
+                x[1] = y;
+                if D == 3 {
+                    x[2] = z;
+                }
+                out.push(x);
+            }
+        }
+        out
+    };
+    let mut inits = Vec::new();
+    for t in &cells {
+        let at = |s: f64| {
+            let mut x = *t;
+            x[0] = s;
+            x
+        };
+        inits.push(
+            ParticleInit::new(at(-0.5 * dx), dx.powi(D as i32), 1.0, dx)
+                .with_status(LifeStatus::NewBorn)
+                .with_velocity(dir * u),
+        );
+        for i in 1..8 {
+            inits.push(ParticleInit::new(at((i as f64 - 0.5) * dx), dx.powi(D as i32), 1.0, dx).with_velocity(dir * u));
+        }
+    }
+    let planes = Planes::new()
+        .birth(
+            BirthPlane::new(Vector::<D>::repeat(0.0) + dir * (0.5 * dx), dir, 0, profiles::uniform(dir * u), 1.0)
+                .unwrap(),
+        )
+        .death(DeathPlane::new(dir * (8.0 * dx), dir).unwrap());
+    let stats = planes.stats();
+    let mut b = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
+        .material(NewtonianFluid::new(1.0, 10.0 * u, 0.01).unwrap())
+        .boundary(planes)
+        .params(SolverParams::default());
+    if D > 1 {
+        let mut lo = Vector::<D>::repeat(0.0);
+        let mut hi = Vector::<D>::repeat(width as f64 * dx);
+        lo[0] = -1.0;
+        hi[0] = 2.0;
+        let mut axes = [true; D];
+        axes[0] = false;
+        b = b.boundary(sphkit_boundaries::Periodic::new(lo, hi, axes).unwrap());
+    }
+    let mut sim = b.build().unwrap();
+    sim.run_until(2.0).unwrap();
+    let s = stats.lock().unwrap();
+    let rows = cells.len();
+    let (births, deaths) = (s.births[0].total_count, s.deaths[0].total_count);
+    println!("D={D} planes: {births} births, {deaths} deaths in 20 dx of travel, rows of {rows}");
+    // 2 time units at u = 1 is 20 spacings: 20 rows born (± the one in progress), as many deleted.
+    assert!((births as i64 - 20 * rows as i64).abs() <= rows as i64, "D={D}: {births} births");
+    assert!((births as i64 - deaths as i64).abs() <= rows as i64, "D={D}: {births} births vs {deaths} deaths");
+    assert_eq!(sim.particles().count_status(LifeStatus::NewBorn), rows, "D={D}: each new-born copied once");
+}
+
+#[test]
+fn planes_1d_and_3d() {
+    planes_tube::<1>();
+    planes_tube::<3>();
+}

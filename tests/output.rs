@@ -46,3 +46,24 @@ fn frames_and_series_round_trip() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+fn frames_in<const D: usize>() {
+    let dir = std::env::temp_dir().join(format!("sphkit-output-test-{D}d-{}", std::process::id()));
+    let p = Particles::<D>::from_inits((0..3).map(|k| ParticleInit::new(Vector::<D>::repeat(k as f64), 1.0, 1.0, 0.1)))
+        .unwrap();
+    let mut series = VtkSeries::new(&dir, "d").unwrap();
+    let f = series.write(&p, 0.0).unwrap();
+    let vtk = Vtk::import(&f).unwrap();
+    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else { panic!("not an unstructured grid") };
+    let Piece::Inline(piece) = &pieces[0] else { panic!("piece not inline") };
+    let pts: Vec<f64> = piece.points.clone().cast_into().unwrap();
+    assert_eq!(pts.len(), 9, "D={D}: points padded to 3 components");
+    assert_eq!(pts[3..6].iter().filter(|&&x| x == 1.0).count(), D, "D={D}: {pts:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn frames_in_1d_and_3d() {
+    frames_in::<1>();
+    frames_in::<3>();
+}
