@@ -53,6 +53,29 @@ fn velocity_gradient<const D: usize, K: Kernel<D>>(
     l
 }
 
+/// Geometry of one interacting pair: separation `r = x_i − x_j` (minimum image), `r²`, `|r|`,
+/// the mean smoothing length and `∇_i W_ij`; `None` outside the kernel support or for coincident
+/// particles.
+struct Pair<const D: usize> {
+    r: Vector<D>,
+    r2: f64,
+    d: f64,
+    hb: f64,
+    gw: Vector<D>,
+}
+
+#[inline]
+fn pair<const D: usize, K: Kernel<D>>(kernel: &K, support: f64, r: Vector<D>, hi: f64, hj: f64) -> Option<Pair<D>> {
+    let r2 = r.norm_squared();
+    let hb = 0.5 * (hi + hj);
+    let rc = support * hb;
+    if r2 >= rc * rc || r2 == 0.0 {
+        return None;
+    }
+    let d = r2.sqrt();
+    Some(Pair { r, r2, d, hb, gw: r * (kernel.dw_dr(d, hb) / d) })
+}
+
 impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
     /// Density rate (continuity + δ-SPH) and material-state rate from the half-step velocities at
     /// the midpoint configuration `x + dt/2 · v`, using the neighbour lists of the step start.
@@ -97,15 +120,11 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 if status[j].is_marker() {
                     continue;
                 }
-                let r = pb.min_image(pos[i] - pos[j] + (vel[i] - vel[j]) * offset);
-                let r2 = r.norm_squared();
-                let hb = 0.5 * (h[i] + h[j]);
-                let rc = support * hb;
-                if r2 >= rc * rc || r2 == 0.0 {
+                let Some(Pair { r, r2, hb, gw, .. }) =
+                    pair(kernel, support, pb.min_image(pos[i] - pos[j] + (vel[i] - vel[j]) * offset), h[i], h[j])
+                else {
                     continue;
-                }
-                let d = r2.sqrt();
-                let gw = r * (kernel.dw_dr(d, hb) / d);
+                };
                 let (mj, rj) = (mass[j], rho[j]);
                 // Continuity with the neighbour's true velocity (zero for a fixed wall).
                 drho += mj * (vel[i] - vel[j]).dot(&gw);
@@ -244,14 +263,10 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 if status[j].is_marker() {
                     continue;
                 }
-                let r = pb.min_image(pos[i] - pos[j]);
-                let r2 = r.norm_squared();
-                let hb = 0.5 * (h[i] + h[j]);
-                let rc = support * hb;
-                if r2 >= rc * rc || r2 == 0.0 {
+                let Some(Pair { r, r2, d, hb, gw }) = pair(kernel, support, pb.min_image(pos[i] - pos[j]), h[i], h[j])
+                else {
                     continue;
-                }
-                let d = r2.sqrt();
+                };
                 if let Some(lj) = lj {
                     if status[j] == LifeStatus::Wall {
                         let r0 = lj.cutoff * (mass[j] / rho[j]).powf(1.0 / D as f64);
@@ -262,7 +277,6 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                         }
                     }
                 }
-                let gw = r * (kernel.dw_dr(d, hb) / d);
                 let (mj, rj) = (mass[j], rho[j]);
                 let mjm = &mat[material[j]];
                 let vij = vi - seen[j];
