@@ -141,30 +141,25 @@ fn y_bifurcation_single_death_plane_fails() {
     // Plane at the x of the lower outlet: it cuts the upper branch short, deleting fluid inside it.
     let (mut sim, _) = bifurcation::build(n, bifurcation::Outflow::DeathPlaneAt(1)).unwrap();
     sim.run_until(9.0).unwrap();
-    let p = sim.particles();
     let cut = bifurcation::outlet_centre(1)[0];
-    let upper_beyond = p
-        .alive_indices()
-        .filter(|&i| {
-            p.status()[i] == LifeStatus::Adult
-                && p.pos()[i][0] > cut + 2.0 * dx
-                && bifurcation::in_daughter(&p.pos()[i], 0.0, 0.0) == Some(0)
-        })
-        .count();
+    // Fluid in the upper branch past the plane's x.
+    let beyond = |sim: &sphkit::Simulation<2, sphkit_kernels::QuinticSpline>| {
+        let p = sim.particles();
+        p.alive_indices()
+            .filter(|&i| {
+                p.status()[i] == LifeStatus::Adult
+                    && p.pos()[i][0] > cut + 2.0 * dx
+                    && bifurcation::in_daughter(&p.pos()[i], 0.0, 0.0) == Some(0)
+            })
+            .count()
+    };
+    let upper_beyond = beyond(&sim);
     println!("death plane at the lower outlet: {upper_beyond} fluid particles in the upper branch past x = {cut:.3}");
     assert_eq!(upper_beyond, 0, "the upper branch past the plane should have been emptied by deletions");
     // The lifecycle fills the same stretch.
     let (mut sim, _) = bifurcation::build(n, bifurcation::Outflow::Lifecycle).unwrap();
     sim.run_until(9.0).unwrap();
-    let p = sim.particles();
-    let filled = p
-        .alive_indices()
-        .filter(|&i| {
-            p.status()[i] == LifeStatus::Adult
-                && p.pos()[i][0] > cut + 2.0 * dx
-                && bifurcation::in_daughter(&p.pos()[i], 0.0, 0.0) == Some(0)
-        })
-        .count();
+    let filled = beyond(&sim);
     assert!(filled > 20, "lifecycle leaves the upper branch end empty ({filled})");
 }
 
