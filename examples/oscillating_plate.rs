@@ -44,9 +44,13 @@ struct Args {
     /// Smoothing length in units of dx.
     #[arg(long, default_value_t = 1.0)]
     h_factor: f64,
-    /// Artificial stress strength ε (0 switches it off).
-    #[arg(long, default_value_t = 0.2)]
+    /// Artificial stress strength ε (0 switches it off; hourglass control already keeps the
+    /// plate free of the tensile instability).
+    #[arg(long, default_value_t = 0.0)]
     epsilon: f64,
+    /// Hourglass-control strength α (0 switches it off).
+    #[arg(long, default_value_t = 5.0)]
+    hourglass: f64,
     /// Artificial viscosity α (0 switches it off).
     #[arg(long, default_value_t = 0.0)]
     alpha: f64,
@@ -73,16 +77,19 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     cfg.correction = !args.no_correction;
     cfg.artificial_stress = (args.epsilon > 0.0).then_some(args.epsilon);
     cfg.artificial_viscosity = (args.alpha > 0.0).then_some(args.alpha);
+    cfg.hourglass = (args.hourglass > 0.0).then_some(args.hourglass);
     let (mut sim, m, tip) = plate::build(&cfg)?;
     let period = plate::theory_period(&m);
     let amplitude = cfg.vf * m.c0 * period / (2.0 * std::f64::consts::PI);
     let t_end = args.periods * period;
     println!(
-        "oscillating_plate: {} particles ({} across), V_f = {}, h = {} dx, dt = {:.3e} s from the P-wave speed {:.2} m/s, {:.0} steps",
+        "oscillating_plate: {} particles ({} across), V_f = {}, h = {} dx, hourglass α = {}, artificial stress ε = {}, dt = {:.3e} s from the P-wave speed {:.2} m/s, {:.0} steps",
         sim.particles().len(),
         cfg.n,
         cfg.vf,
         cfg.h_factor,
+        cfg.hourglass.unwrap_or(0.0),
+        cfg.artificial_stress.unwrap_or(0.0),
         sim.dt(),
         m.longitudinal_wave_speed(),
         t_end / sim.dt()

@@ -46,7 +46,7 @@ pub use material::Material;
 pub use neighbour::{BruteForce, CellList, KdTreeSearch, NeighbourList, NeighbourSearch};
 pub use particles::{ParticleFields, ParticleInit, Particles};
 pub use solver::{
-    ArtificialStress, ArtificialViscosity, ParticleShifting, Simulation, SimulationBuilder, SolverParams, Timings,
-    WallRepulsion,
+    ArtificialStress, ArtificialViscosity, HourglassControl, ParticleShifting, Simulation, SimulationBuilder,
+    SolverParams, Timings, WallRepulsion,
 };
 pub use status::LifeStatus;

@@ -3,13 +3,15 @@
 //!   which turns with it (`S → R S0 Rᵀ`);
 //! - energy: a free elastic body without damping conserves kinetic + elastic energy;
 //! - tensile instability: a lattice under uniform tension clumps without artificial stress and
-//!   stays regular with it.
+//!   stays regular with it, or with hourglass control;
+//! - hourglass control: no force for an affine deformation, a restoring force against a zigzag.
 
 use std::f64::consts::PI;
 
 use sphkit::geometry::lattice;
 use sphkit::{
-    ArtificialStress, Kernel, ParticleInit, Particles, Simulation, SimulationBuilder, SolverParams, Tensor, Vector,
+    ArtificialStress, HourglassControl, Kernel, ParticleInit, Particles, Simulation, SimulationBuilder, SolverParams,
+    Tensor, Vector,
 };
 use sphkit_boundaries::Periodic;
 use sphkit_kernels::CubicSpline;
@@ -116,9 +118,10 @@ fn rigid_rotation_keeps_stress_magnitude_2d_3d() {
 }
 
 /// A free block of the elastic solid (no walls, no damping) set ringing by a smooth velocity
-/// field; returns the largest relative drift of the total energy over `periods` transits of a
-/// P wave across the block.
-fn free_body_energy<const D: usize>(correct: bool, periods: f64) -> f64 {
+/// field; returns the largest relative drift of the total energy (kinetic, elastic and that of
+/// the hourglass springs) over `periods` transits of a P wave across the block, and its largest
+/// relative gain.
+fn free_body_energy<const D: usize>(correct: bool, hourglass: Option<f64>, periods: f64) -> (f64, f64) {
     let m = JaumannElastic::new(1000.0, 2.0e6, 0.3975).unwrap();
     let n = if D == 2 { 16 } else { 10 };
     let dx = 0.1 / n as f64;
@@ -136,39 +139,62 @@ fn free_body_energy<const D: usize>(correct: bool, periods: f64) -> f64 {
         .collect();
     let mut sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline)
         .material(m)
-        .params(SolverParams { gradient_correction: correct, ..Default::default() })
+        .params(SolverParams {
+            gradient_correction: correct,
+            hourglass_control: hourglass.map(|alpha| HourglassControl { alpha }),
+            ..Default::default()
+        })
         .build()
         .unwrap();
     let (k0, p0) = energies(&sim, &m);
     let e0 = k0 + p0;
     let t_end = periods * side / m.longitudinal_wave_speed();
     let mut drift = 0.0f64;
+    let mut gain = f64::NEG_INFINITY;
     let mut exchanged = 0.0f64;
     for q in 1..=20 {
         sim.run_until(q as f64 * t_end / 20.0).unwrap();
         let (k, p) = energies(&sim, &m);
-        drift = drift.max(((k + p) / e0 - 1.0).abs());
+        let e = k + p + sim.hourglass_energy();
+        drift = drift.max((e / e0 - 1.0).abs());
+        gain = gain.max(e / e0 - 1.0);
         exchanged = exchanged.max(p / e0);
     }
     // The check means something only if energy actually moves between kinetic and elastic.
     assert!(exchanged > 0.3, "elastic energy reached only {exchanged} of the total");
-    drift
+    (drift, gain)
 }
 
 #[test]
 fn free_elastic_body_conserves_energy_2d_3d() {
     for correct in [false, true] {
-        let d2 = free_body_energy::<2>(correct, 6.0);
-        let d3 = free_body_energy::<3>(correct, 4.0);
+        let (d2, _) = free_body_energy::<2>(correct, None, 6.0);
+        let (d3, _) = free_body_energy::<3>(correct, None, 4.0);
         println!("gradient correction {correct}: energy drift 2D {:.3} %, 3D {:.3} %", 100.0 * d2, 100.0 * d3);
         assert!(d2 < 5e-3 && d3 < 5e-3, "energy drift 2D {d2}, 3D {d3}");
     }
 }
 
+#[test]
+fn hourglass_control_never_adds_energy_2d_3d() {
+    // Its pair force holds the deformation gradients fixed, so it is not the exact gradient of
+    // its spring energy and the total is not conserved: it may only take energy out.
+    let (d2, g2) = free_body_energy::<2>(true, Some(5.0), 6.0);
+    let (d3, g3) = free_body_energy::<3>(true, Some(5.0), 4.0);
+    println!(
+        "hourglass control α = 5: energy drift 2D {:.2} % (largest gain {:.3} %), 3D {:.2} % ({:.3} %)",
+        100.0 * d2,
+        100.0 * g2,
+        100.0 * d3,
+        100.0 * g3
+    );
+    assert!(g2 < 5e-3 && g3 < 5e-3, "hourglass control added energy: 2D {g2}, 3D {g3}");
+}
+
 /// A periodic lattice under uniform tension `σ_xx` with a small random velocity; returns the
 /// smallest particle distance (in dx) and the growth of the largest speed after 100 acoustic
 /// crossings of a particle spacing.
-fn tension_lattice<const D: usize>(artificial_stress: bool) -> (f64, f64) {
+fn tension_lattice<const D: usize>(artificial_stress: bool, hourglass: bool) -> (f64, f64) {
     let m = JaumannElastic::new(1000.0, 2.0e6, 0.3975).unwrap();
     let dx = 0.01;
     let n = if D == 2 { 20.0 } else { 10.0 };
@@ -199,6 +225,7 @@ fn tension_lattice<const D: usize>(artificial_stress: bool) -> (f64, f64) {
         .boundary(Periodic::all(Vector::<D>::zeros(), hi).unwrap())
         .params(SolverParams {
             artificial_stress: artificial_stress.then(ArtificialStress::default),
+            hourglass_control: hourglass.then_some(HourglassControl { alpha: 5.0 }),
             density_band: (0.5, 1.5),
             ..Default::default()
         })
@@ -223,8 +250,8 @@ fn tension_lattice<const D: usize>(artificial_stress: bool) -> (f64, f64) {
 #[test]
 fn artificial_stress_removes_the_tensile_instability_2d_3d() {
     for (dim, off, on) in [
-        (2, tension_lattice::<2>(false), tension_lattice::<2>(true)),
-        (3, tension_lattice::<3>(false), tension_lattice::<3>(true)),
+        (2, tension_lattice::<2>(false, false), tension_lattice::<2>(true, false)),
+        (3, tension_lattice::<3>(false, false), tension_lattice::<3>(true, false)),
     ] {
         println!(
             "{dim}D under tension: without artificial stress min distance {:.3} dx, speed ×{:.0}; with it {:.3} dx, ×{:.1}",
@@ -234,5 +261,69 @@ fn artificial_stress_removes_the_tensile_instability_2d_3d() {
         // 0.996 dx and ×7 / ×29 (the 3D lattice still grows slowly, without clumping).
         assert!(off.0 < 0.9 && off.1 > 100.0, "{dim}D: no tensile instability without artificial stress: {off:?}");
         assert!(on.0 > 0.98 && on.1 < 50.0, "{dim}D: lattice not kept regular with artificial stress: {on:?}");
+    }
+}
+
+#[test]
+fn hourglass_control_keeps_the_tensile_lattice_regular_2d_3d() {
+    for (dim, hg) in [(2, tension_lattice::<2>(false, true)), (3, tension_lattice::<3>(false, true))] {
+        println!("{dim}D under tension with hourglass control α = 5: min distance {:.3} dx, speed ×{:.1}", hg.0, hg.1);
+        assert!(hg.0 > 0.98 && hg.1 < 50.0, "{dim}D: lattice not kept regular by hourglass control: {hg:?}");
+    }
+}
+
+/// Accelerations of a resting block at `x = A X + zigzag` with no stress, so that only
+/// hourglass control acts: returns the largest |a| and the power `Σ m a·u` of the forces on the
+/// zigzag displacement `u`.
+fn hourglass_response<const D: usize>(zigzag: f64) -> (f64, f64) {
+    let m = JaumannElastic::new(1000.0, 2.0e6, 0.3975).unwrap();
+    let dx = 0.01;
+    let mut a = Tensor::<D>::identity();
+    a[(0, 0)] = 1.01;
+    a[(0, 1)] = 0.02;
+    a[(1, 0)] = -0.01;
+    a[(D - 1, D - 1)] -= 0.01;
+    let inits: Vec<_> = lattice(Vector::<D>::zeros(), Vector::<D>::repeat(8.0 * dx), dx)
+        .into_iter()
+        .map(|x0| {
+            // Alternating from one column to the next: no SPH velocity gradient sees it.
+            let column = (x0[0] / dx).floor() as i64;
+            let mut du = Vector::<D>::zeros();
+            du[1] = if column % 2 == 0 { zigzag * dx } else { -zigzag * dx };
+            ParticleInit::new(a * x0 + du, m.rho0 * dx.powi(D as i32), m.rho0, 1.3 * dx).with_init_pos(x0)
+        })
+        .collect();
+    let sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline)
+        .material(m)
+        .params(SolverParams {
+            gradient_correction: true,
+            hourglass_control: Some(HourglassControl { alpha: 5.0 }),
+            ..Default::default()
+        })
+        .build()
+        .unwrap();
+    let p = sim.particles();
+    let (mut amax, mut power) = (0.0f64, 0.0);
+    for i in p.alive_indices() {
+        amax = amax.max(p.acc()[i].norm());
+        // Slots may be reordered: find the zigzag of this particle from its reference column.
+        let column = (p.init_pos()[i][0] / dx).floor() as i64;
+        let du = if column % 2 == 0 { 1.0 } else { -1.0 } * zigzag * dx;
+        power += p.mass()[i] * p.acc()[i][1] * du;
+    }
+    (amax, power)
+}
+
+#[test]
+fn hourglass_control_ignores_affine_motion_and_resists_zigzags_2d_3d() {
+    for dim in [2, 3] {
+        let ((a_affine, _), (a_zig, power)) = if dim == 2 {
+            (hourglass_response::<2>(0.0), hourglass_response::<2>(1e-3))
+        } else {
+            (hourglass_response::<3>(0.0), hourglass_response::<3>(1e-3))
+        };
+        println!("{dim}D: affine max |a| {a_affine:.2e}, zigzag max |a| {a_zig:.2e}, power {power:.2e}");
+        assert!(a_affine < 1e-6 * a_zig, "{dim}D: hourglass force on an affine deformation: {a_affine} vs {a_zig}");
+        assert!(power < 0.0, "{dim}D: hourglass force does not resist the zigzag: power {power}");
     }
 }

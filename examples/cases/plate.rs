@@ -5,8 +5,8 @@
 
 use sphkit::geometry::lattice;
 use sphkit::{
-    ArtificialStress, ArtificialViscosity, ParticleInit, Particles, Result, Simulation, SimulationBuilder,
-    SolverParams, Vector,
+    ArtificialStress, ArtificialViscosity, HourglassControl, ParticleInit, Particles, Result, Simulation,
+    SimulationBuilder, SolverParams, Vector,
 };
 use sphkit_kernels::CubicSpline;
 use sphkit_materials::JaumannElastic;
@@ -50,16 +50,28 @@ pub struct Config {
     pub correction: bool,
     /// Gray–Monaghan artificial stress coefficient ε; `None`: off.
     pub artificial_stress: Option<f64>,
+    /// Hourglass-control strength α; `None`: off.
+    pub hourglass: Option<f64>,
     /// Monaghan artificial viscosity α (β = 0); `None`: off.
     pub artificial_viscosity: Option<f64>,
 }
 
 impl Config {
     /// The validation set-up with `n` particles across: V_f = 0.01, h = dx (the period error
-    /// grows with h/H), corrected gradients, artificial stress ε = 0.2 (0.3 lets the plate's
-    /// surface particles break away with the corrected pair force).
+    /// grows with h/H), corrected gradients, hourglass control α = 5 and no artificial stress.
+    /// Without hourglass control the plate is too soft (+4.6 % in period at 10 across, linear
+    /// regime) and, at V_f = 0.01, tensile-unstable; artificial stress cures the instability but
+    /// softens the plate further (+9.3 % with ε = 0.2), while hourglass control cures both.
     pub fn new(n: usize) -> Self {
-        Self { n, vf: 0.01, h_factor: 1.0, correction: true, artificial_stress: Some(0.2), artificial_viscosity: None }
+        Self {
+            n,
+            vf: 0.01,
+            h_factor: 1.0,
+            correction: true,
+            artificial_stress: None,
+            hourglass: Some(5.0),
+            artificial_viscosity: None,
+        }
     }
 }
 
@@ -91,6 +103,7 @@ pub fn build(cfg: &Config) -> Result<(Simulation<2, CubicSpline>, JaumannElastic
         .params(SolverParams {
             density_band: (0.8, 1.2),
             gradient_correction: cfg.correction,
+            hourglass_control: cfg.hourglass.map(|alpha| HourglassControl { alpha }),
             artificial_stress: cfg.artificial_stress.map(|epsilon| ArtificialStress { epsilon, n: 4 }),
             artificial_viscosity: cfg.artificial_viscosity.map(|alpha| ArtificialViscosity { alpha, beta: 0.0 }),
             ..Default::default()

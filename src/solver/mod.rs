@@ -27,7 +27,9 @@
 mod params;
 mod rates;
 
-pub use params::{ArtificialStress, ArtificialViscosity, ParticleShifting, SolverParams, WallRepulsion};
+pub use params::{
+    ArtificialStress, ArtificialViscosity, HourglassControl, ParticleShifting, SolverParams, WallRepulsion,
+};
 
 use std::time::{Duration, Instant};
 
@@ -93,6 +95,9 @@ pub struct Simulation<const D: usize, K: Kernel<D>> {
     art_stress: Vec<Tensor<D>>,
     /// Kernel-gradient correction of solid particles (identity elsewhere).
     bmat: Vec<Tensor<D>>,
+    /// Deformation gradient of solid particles from their reference configuration (hourglass
+    /// control; identity elsewhere).
+    defgrad: Vec<Tensor<D>>,
 }
 
 /// Builds a [`Simulation`], validating everything it is given.
@@ -229,6 +234,7 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
             wall_scratch: Vec::new(),
             art_stress: Vec::new(),
             bmat: Vec::new(),
+            defgrad: Vec::new(),
         };
         sim.initialize()?;
         Ok(sim)
@@ -295,6 +301,56 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
     /// The periodic box in force (merged from the boundaries).
     pub fn periodic(&self) -> &PeriodicBox<D> {
         &self.periodic
+    }
+
+    /// Energy held by the hourglass-control springs at the last force evaluation,
+    /// `Σ_pairs c_ij (δ_ij + δ_ji)²/4` (see [`HourglassControl`]); the pair force is its
+    /// gradient with the deformation gradients held fixed. Zero without hourglass control.
+    pub fn hourglass_energy(&self) -> f64 {
+        let Some(hg) = self.params.hourglass_control else {
+            return 0.0;
+        };
+        let p = &self.particles;
+        let (pos, x0, mass, h, status, material) = (p.pos(), p.init_pos(), p.mass(), p.h(), p.status(), p.material());
+        let support = self.kernel.support();
+        let per_particle: Vec<f64> = (0..p.len())
+            .into_par_iter()
+            .map(|i| {
+                let mi = &self.mat[material[i]];
+                if !p.is_alive(i) || !mi.has_state || status[i].is_marker() {
+                    return 0.0;
+                }
+                let mut e = 0.0;
+                for &j in self.neighbours.of(i) {
+                    let j = j as usize;
+                    let mj = &self.mat[material[j]];
+                    if j == i || !mj.has_state || status[j].is_marker() {
+                        continue;
+                    }
+                    let r = self.periodic.min_image(pos[i] - pos[j]);
+                    let r0 = self.periodic.min_image(x0[i] - x0[j]);
+                    let hb = 0.5 * (h[i] + h[j]);
+                    let (fi, fj) = (&self.defgrad[i], &self.defgrad[j]);
+                    if let Some((c, s, _)) = rates::hourglass_pair(
+                        &self.kernel,
+                        support,
+                        hg,
+                        r,
+                        r0,
+                        hb,
+                        [mi, mj],
+                        [mass[i], mass[j]],
+                        fi,
+                        fj,
+                    ) {
+                        // Each pair is met from both ends.
+                        e += 0.5 * 0.25 * c * s * s;
+                    }
+                }
+                e
+            })
+            .collect();
+        per_particle.iter().sum()
     }
 
     /// Timings accumulated so far.

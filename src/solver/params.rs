@@ -71,10 +71,28 @@ impl Default for ArtificialStress {
     }
 }
 
+/// Hourglass control for solids (Ganzenmüller 2015), against the zero-energy modes of the SPH
+/// strain: a particle pattern that alternates from one neighbour to the next (a zigzag) has no
+/// SPH velocity gradient, so nothing resists it, and near a free surface a smooth bending mode
+/// leaks into such patterns and comes out too soft. Each solid particle `i` predicts where its
+/// solid neighbour `j` should be from its deformation gradient `F_i` (measured on the reference,
+/// initial configuration `X`): the error along the pair, `δ_ij = (F_i X_ij − x_ij)·x̂_ij` with
+/// `X_ij = X_j − X_i`, `x_ij = x_j − x_i`, drives a spring-like pair force
+/// `m_i a_i = −α/2 · M̄ V0_i V0_j W(|X_ij|) / |X_ij|² · (δ_ij + δ_ji) x̂_ij`, with `M̄` the mean
+/// P-wave modulus `ρ0 c²` of the pair (`c` the material's signal speed) and `V0 = m/ρ0`. The
+/// force is equal and opposite (momentum is conserved) and vanishes for any affine motion.
+/// Reference separations are evaluated for the pairs of the current neighbour list, so a solid's
+/// neighbourhood is assumed not to change, as in small-strain elasticity.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct HourglassControl {
+    /// Strength α (Ganzenmüller: of order 1–10).
+    pub alpha: f64,
+}
+
 /// Parameters of the WCSPH solver.
 ///
 /// Defaults: no body force, CFL 0.25, viscous number 0.125, force number 0.25, no cap on dt,
-/// no artificial viscosity, no artificial stress, no density diffusion, no particle shifting, no wall repulsion, no
+/// no artificial viscosity, no artificial stress, no hourglass control, no density diffusion, no particle shifting, no wall repulsion, no
 /// Shepard re-initialisation, no gradient correction, density band [0.5, 2] ρ0, sort every 25 steps.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SolverParams<const D: usize> {
@@ -92,6 +110,8 @@ pub struct SolverParams<const D: usize> {
     pub artificial_viscosity: Option<ArtificialViscosity>,
     /// Artificial stress in solids (materials with a state); `None` switches it off.
     pub artificial_stress: Option<ArtificialStress>,
+    /// Hourglass control in solids (materials with a state); `None` switches it off.
+    pub hourglass_control: Option<HourglassControl>,
     /// δ-SPH density diffusion coefficient (Molteni & Colagrossi 2009; δ ≈ 0.1); `None` switches
     /// it off.
     pub density_diffusion: Option<f64>,
@@ -126,6 +146,7 @@ impl<const D: usize> Default for SolverParams<D> {
             max_dt: f64::INFINITY,
             artificial_viscosity: None,
             artificial_stress: None,
+            hourglass_control: None,
             density_diffusion: None,
             particle_shifting: None,
             wall_repulsion: None,
@@ -160,6 +181,9 @@ impl<const D: usize> SolverParams<D> {
             if s.n < 1 {
                 return Err(SphError::param("artificial_stress.n", s.n as f64, "must be at least 1"));
             }
+        }
+        if let Some(hg) = self.hourglass_control {
+            check_non_negative("hourglass_control.alpha", hg.alpha)?;
         }
         if let Some(d) = self.density_diffusion {
             check_non_negative("density_diffusion", d)?;

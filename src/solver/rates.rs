@@ -99,6 +99,72 @@ fn correction_matrix<const D: usize, K: Kernel<D>>(
     m.try_inverse().map_or_else(Tensor::identity, |inv| inv.transpose())
 }
 
+/// Deformation gradient `F_i = Σ_j V0_j (x_j − x_i) ⊗ ∇W(X_i − X_j) · M0_i⁻¹` of a solid particle
+/// measured on the reference configuration `X` (solid neighbours only), with
+/// `M0_i = −Σ_j V0_j (X_i − X_j) ⊗ ∇W(X_i − X_j)` so that `F` is exact for affine motions.
+#[allow(clippy::too_many_arguments)]
+fn reference_deformation_gradient<const D: usize, K: Kernel<D>>(
+    i: usize,
+    kernel: &K,
+    nl: &NeighbourList,
+    pb: &PeriodicBox<D>,
+    pos: &[Vector<D>],
+    x0: &[Vector<D>],
+    mass: &[f64],
+    h: &[f64],
+    status: &[LifeStatus],
+    solid: SolidOnly<'_>,
+) -> Tensor<D> {
+    let (mut a, mut m) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
+    for &j in nl.of(i) {
+        let j = j as usize;
+        if status[j].is_marker() || !solid.is_solid(j) {
+            continue;
+        }
+        let r0 = pb.min_image(x0[i] - x0[j]);
+        let d0 = r0.norm();
+        if d0 == 0.0 {
+            continue;
+        }
+        let gw = kernel.grad_w(&r0, d0, 0.5 * (h[i] + h[j]));
+        let v0 = mass[j] / solid.mat[solid.material[j]].rho0;
+        a -= pb.min_image(pos[i] - pos[j]) * gw.transpose() * v0;
+        m -= r0 * gw.transpose() * v0;
+    }
+    m.try_inverse().map_or_else(Tensor::identity, |inv| a * inv)
+}
+
+/// Hourglass-control pair term (see [`crate::HourglassControl`]) for `r = x_i − x_j` and its
+/// reference `r0 = X_i − X_j`: the spring constant `c = α/2 · M̄ V0_i V0_j W(|r0|)/|r0|²`, the
+/// summed prediction error `s = δ_ij + δ_ji` and the unit vector `e = r/|r|`; the force on `i`
+/// is `c s e`. `None` outside the reference support or for coincident particles.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub(super) fn hourglass_pair<const D: usize, K: Kernel<D>>(
+    kernel: &K,
+    support: f64,
+    hg: crate::HourglassControl,
+    r: Vector<D>,
+    r0: Vector<D>,
+    hb: f64,
+    mats: [&MatInfo; 2],
+    masses: [f64; 2],
+    fi: &Tensor<D>,
+    fj: &Tensor<D>,
+) -> Option<(f64, f64, Vector<D>)> {
+    let (d, d0) = (r.norm(), r0.norm());
+    if d == 0.0 || d0 == 0.0 || d0 >= support * hb {
+        return None;
+    }
+    let e = r / d;
+    // With r = −x_ij and r0 = −X_ij: (F_i + F_j) X_ij − 2 x_ij = −((F_i + F_j) r0 − 2 r).
+    let s = ((fi + fj) * r0 - r * 2.0).dot(&e);
+    let [a, b] = mats;
+    let modulus = 0.5 * (a.rho0 * a.c_max * a.c_max + b.rho0 * b.c_max * b.c_max);
+    let volumes = masses[0] / a.rho0 * masses[1] / b.rho0;
+    Some((0.5 * hg.alpha * modulus * volumes * kernel.w(d0, hb) / (d0 * d0), s, e))
+}
+
 /// Geometry of one interacting pair: separation `r = x_i − x_j` (minimum image), `r²`, `|r|`,
 /// the mean smoothing length and `∇_i W_ij`; `None` outside the kernel support or for coincident
 /// particles.
@@ -210,14 +276,15 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let av = self.params.artificial_viscosity;
         let lj = self.params.wall_repulsion;
         let a_s = self.params.artificial_stress;
+        let hg = self.params.hourglass_control;
         let correct = self.params.gradient_correction;
         let kernel = &self.kernel;
         let mat: &[MatInfo] = &self.mat;
         let materials = &self.materials;
         let nl = &self.neighbours;
         let f = self.particles.fields();
-        let (pos, vel, mass, h, status, material, alive, fixed) =
-            (&*f.pos, &*f.vel, f.mass, f.h, f.status, f.material, f.alive, f.fixed);
+        let (pos, vel, mass, h, status, material, alive, fixed, x0) =
+            (&*f.pos, &*f.vel, f.mass, f.h, f.status, f.material, f.alive, f.fixed, f.init_pos);
 
         // Equation of state for integrated particles; dying keep their frozen pressure.
         f.p.par_iter_mut().zip(f.rho.par_iter()).enumerate().for_each(|(i, (pi, &ri))| {
@@ -344,6 +411,20 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         }
         let bmat = &*bmat;
 
+        let defgrad = &mut self.defgrad;
+        defgrad.resize(n, Tensor::identity());
+        if hg.is_some() {
+            defgrad.par_iter_mut().enumerate().for_each(|(i, fi)| {
+                *fi = if alive[i] && mat[material[i]].has_state && !status[i].is_marker() {
+                    let solid = SolidOnly { mat, material };
+                    reference_deformation_gradient(i, kernel, nl, &pb, pos, x0, mass, h, status, solid)
+                } else {
+                    Tensor::identity()
+                };
+            });
+        }
+        let defgrad = &*defgrad;
+
         // Momentum: Σ m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij I)·∇_i W_ij + Morris viscosity + g.
         f.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
             *acc = Vector::zeros();
@@ -367,6 +448,25 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     continue;
                 };
                 let mjm = &mat[material[j]];
+                if let (Some(hg), true, true) = (hg, mi.has_state, mjm.has_state) {
+                    let r = pb.min_image(pos[i] - pos[j]);
+                    let r0 = pb.min_image(x0[i] - x0[j]);
+                    let hb = 0.5 * (h[i] + h[j]);
+                    if let Some((c, s, e)) = hourglass_pair(
+                        kernel,
+                        support,
+                        hg,
+                        r,
+                        r0,
+                        hb,
+                        [mi, mjm],
+                        [mass[i], mass[j]],
+                        &defgrad[i],
+                        &defgrad[j],
+                    ) {
+                        a += e * (c * s / mass[i]);
+                    }
+                }
                 if let Some(lj) = lj {
                     // Fluid against a wall or a solid, and the solid's reaction to the fluid.
                     let wall_j = status[j] == LifeStatus::Wall || (mjm.has_state && !mi.has_state);
