@@ -70,17 +70,6 @@ fn main() {
     cli::finish("elastic_channel", run(&args));
 }
 
-/// A blue–white–red ramp for `t` in [−1, 1].
-fn ramp(t: f64) -> RGBColor {
-    let t = t.clamp(-1.0, 1.0);
-    let mix = |a: f64, b: f64, s: f64| (a + (b - a) * s) as u8;
-    if t < 0.0 {
-        RGBColor(mix(255.0, 30.0, -t), mix(255.0, 60.0, -t), 255)
-    } else {
-        RGBColor(255, mix(255.0, 40.0, t), mix(255.0, 30.0, t))
-    }
-}
-
 fn run(args: &Args) -> sphkit::Result<bool> {
     let cfg = Config {
         n_across: if args.full { 40 } else { args.n_across },
@@ -131,7 +120,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
             let colour = if p.group()[i] == FLUID {
                 RGBColor(170, 170, 170)
             } else {
-                ramp((p.stress()[i][(1, 1)] - p.p()[i]) / P_B)
+                figures::ramp((p.stress()[i][(1, 1)] - p.p()[i]) / P_B)
             };
             (x[0], x[1], colour)
         })
@@ -145,7 +134,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         (0.0, LENGTH),
         (-extent, extent),
         (700, 0),
-        &[("σ_yy = −p_b", ramp(-1.0)), ("σ_yy = 0", ramp(0.0)), ("fluid", RGBColor(170, 170, 170))],
+        &[("σ_yy = −p_b", figures::ramp(-1.0)), ("σ_yy = 0", figures::ramp(0.0)), ("fluid", RGBColor(170, 170, 170))],
         3,
     )?;
     println!(

@@ -52,6 +52,17 @@ fn err(e: impl std::fmt::Display) -> sphkit::SphError {
     sphkit::SphError::Output(e.to_string())
 }
 
+/// A blue–white–red ramp for `t` in [−1, 1] (signed fields: stress, velocity, pressure).
+pub fn ramp(t: f64) -> RGBColor {
+    let t = t.clamp(-1.0, 1.0);
+    let mix = |a: f64, b: f64, s: f64| (a + (b - a) * s) as u8;
+    if t < 0.0 {
+        RGBColor(mix(255.0, 30.0, -t), mix(255.0, 60.0, -t), 255)
+    } else {
+        RGBColor(255, mix(255.0, 40.0, t), mix(255.0, 30.0, t))
+    }
+}
+
 /// A named data series: label, points, colour.
 pub type Series<'a> = (&'a str, Vec<(f64, f64)>, RGBColor);
 
