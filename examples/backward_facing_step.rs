@@ -1,14 +1,23 @@
-//! Backward-facing step, laminar mode (Gartling 1990 geometry, Erturk 2008 data; validation.md
-//! section 3): expansion ratio 2, parabolic inlet through the lifecycle inlet at the step edge,
-//! killers at the outlet. The reattachment length x_r/h comes from the time-averaged velocity
-//! of the particle row on the lower wall (where it turns from backward to forward) and is
-//! compared with Erturk's; exits non-zero if it is more than 10 % off.
+//! Backward-facing step (validation.md section 3).
+//!
+//! Default: the paper's case (section 5.1): step height H, the lifecycle inlet 4H before the
+//! step, channel 5H wide and 20H long, uniform inlet at Re = U H / ν = 5000, killers at the
+//! outlet, rigid walls (`--elastic-wall`: the paper's steel wall, inner layer free, outer layers
+//! fixed). The reattachment length Xr/H comes from the time-averaged velocity of the particle
+//! row on the lower wall, printed beside the experiment's 6.0 (Jovic & Driver 1994; a 2D run of
+//! a turbulent 3D flow shows its structure, not its number). Exits non-zero if the flow does
+//! not separate and reattach inside the channel.
+//!
+//! `--re N`: the laminar mode (Gartling 1990 geometry, expansion ratio 2, parabolic inlet at
+//! the step edge), Re = U·2h/ν; exits non-zero if x_r/h is more than 10 % off Erturk's (2008).
+//!
+//! Figures: velocity along the flow (paper Fig. 10), time-averaged velocity vectors (Fig. 12),
+//! the pressure field relative to the outlet (Fig. 14), the pressure at the step edge over time
+//! (Fig. 15, also CSV), the near-wall velocity; VTK frames with `--vtk`.
 //!
 //! ```text
-//! cargo run --release --example backward_facing_step [-- --re 100 --n 10 --out out/step]
+//! cargo run --release --example backward_facing_step [-- --full | --re 100 | --elastic-wall]
 //! ```
-//!
-//! Not yet here: the paper's turbulent Re = 5000 case with its elastic wall (issue 5).
 
 #[path = "cases/cli.rs"]
 mod cli;
@@ -18,36 +27,45 @@ mod figures;
 mod step;
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::style::RGBColor;
 use sphkit::output::VtkSeries;
-use sphkit::{LifeStatus, SphError};
+use sphkit::{LifeStatus, Simulation, SphError};
+use sphkit_kernels::QuinticSpline;
 
 #[derive(Parser, Debug)]
-#[command(about = "Laminar backward-facing step (expansion ratio 2) against Erturk (2008)")]
+#[command(about = "Backward-facing step: the paper's Re 5000 case, or the laminar mode against Erturk (2008)")]
 struct Args {
-    /// Reynolds number U·2h/ν (Erturk tabulates 100, 200, …, 1000).
-    #[arg(long, default_value_t = 100.0)]
-    re: f64,
-    /// Particles across the step height.
-    #[arg(long, default_value_t = 10)]
-    n: usize,
-    /// Twice the particles across (20 per step height).
+    /// Laminar mode at this Reynolds number U·2h/ν (Erturk tabulates 100, 200, …, 1000).
+    #[arg(long)]
+    re: Option<f64>,
+    /// Particles across the step height (default: 8 for the paper's case, 10 laminar).
+    #[arg(long)]
+    n: Option<usize>,
+    /// The paper's size: 9 particles per H (≈ 7800 fluid particles) and 100 H/U (five
+    /// flow-throughs); laminar mode: 20 per step height.
     #[arg(long)]
     full: bool,
-    /// Downstream length in step heights (default: 4 reattachment lengths, at least 12).
+    /// The paper's elastic steel wall instead of rigid dummy particles (paper's case only; its
+    /// P-wave speed makes the time step ~20 times smaller).
+    #[arg(long)]
+    elastic_wall: bool,
+    /// δ-SPH and particle shifting in the laminar mode too (always on in the paper's case).
+    #[arg(long)]
+    regularise: bool,
+    /// Downstream length in step heights (laminar default: 4 reattachment lengths, at least 12).
     #[arg(long)]
     length: Option<f64>,
-    /// Simulated time in h/U (default: two flow-throughs; averaged over the second half).
+    /// Simulated time in H/U (averages over the second half).
     #[arg(long)]
     t_end: Option<f64>,
-    /// Output folder: wall velocity CSV, figures, VTK frames with --vtk.
+    /// Output folder: CSV, figures, VTK frames with --vtk.
     #[arg(long, default_value = "out/backward_facing_step")]
     out: PathBuf,
-    /// Write VTK frames every h/U.
+    /// Write VTK frames every H/U.
     #[arg(long)]
     vtk: bool,
 }
@@ -57,37 +75,71 @@ fn main() {
     cli::finish("backward_facing_step", run(&args));
 }
 
+fn out_err(path: &Path, e: impl std::fmt::Display) -> SphError {
+    SphError::Output(format!("{}: {e}", path.display()))
+}
+
 fn run(args: &Args) -> sphkit::Result<bool> {
-    let mut cfg = step::Config::new(args.re);
-    cfg.n = if args.full { 20 } else { args.n };
+    let mut cfg = match args.re {
+        Some(re) => step::Config::new(re),
+        None => step::Config::paper(),
+    };
+    if args.full {
+        cfg.n = if cfg.is_paper() { 9 } else { 20 };
+        if cfg.is_paper() {
+            cfg.t_end = 100.0;
+            cfg.t_average = 50.0;
+        }
+    }
+    if let Some(n) = args.n {
+        cfg.n = n;
+    }
+    cfg.regularise |= args.regularise;
     if let Some(l) = args.length {
-        cfg.length = l;
+        cfg.geometry.length = l;
     }
     if let Some(t) = args.t_end {
         cfg.t_end = t;
         cfg.t_average = 0.5 * t;
     }
+    if args.elastic_wall {
+        if !cfg.is_paper() {
+            return Err(SphError::param("elastic_wall", 1.0, "the elastic wall belongs to the paper's Re 5000 case"));
+        }
+        cfg.elastic = Some(step::ElasticWall::paper_steel());
+    }
     let mut sim = step::build(&cfg)?;
+    let wall_kind = if cfg.elastic.is_some() { "elastic steel wall" } else { "rigid walls" };
     println!(
-        "backward_facing_step: Re {}, {} particles ({} per step height), length {} h, ν = {:.4}, c0 = {}, dt = {:.3e}, t_end = {} h/U (average from {})",
+        "backward_facing_step: Re {}, {} particles ({} per step height), {wall_kind}, downstream length {} h, ν = {:.2e}, c0 = {}, dt = {:.3e}, t_end = {} h/U (average from {})",
         cfg.re,
         sim.particles().len(),
         cfg.n,
-        cfg.length,
+        cfg.geometry.length,
         cfg.nu(),
         cfg.c0(),
         sim.dt(),
         cfg.t_end,
         cfg.t_average
     );
-    std::fs::create_dir_all(&args.out).map_err(|e| SphError::Output(format!("{}: {e}", args.out.display())))?;
+    if cfg.elastic.is_some() {
+        println!(
+            "  the steel wall's P-wave speed sets the step: {:.0} steps for t_end (rigid walls: about {:.0})",
+            cfg.t_end / sim.dt(),
+            cfg.t_end / (0.25 * cfg.dx() / (cfg.c0() + 1.5 * cfg.u_max()))
+        );
+    }
+    std::fs::create_dir_all(&args.out).map_err(|e| out_err(&args.out, e))?;
     let mut series = if args.vtk { Some(VtkSeries::new(&args.out, "step")?) } else { None };
     let bar = ProgressBar::new(cfg.t_end.ceil() as u64);
     bar.set_style(ProgressStyle::with_template("{bar:40} t = {pos}/{len} h/U [{elapsed_precise} / {eta}]").unwrap());
-    let wall = step::run(&cfg, &mut sim, 0.25, |sim| {
+    let every = 0.25;
+    let mut k = 0u64;
+    let rec = step::run(&cfg, &mut sim, every, |sim| {
         bar.set_position(sim.time() as u64);
+        k += 1;
         if let Some(s) = series.as_mut() {
-            if (sim.time() / 1.0).fract() < 1e-6 || (sim.time() / 1.0).fract() > 1.0 - 1e-6 {
+            if k.is_multiple_of((1.0 / every) as u64) {
                 s.write(sim.particles(), sim.time())?;
             }
         }
@@ -96,64 +148,31 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     bar.finish_and_clear();
     let t = sim.timings();
     println!(
-        "  {} steps in {:.1} s ({:.3e} particle-steps/s)",
+        "  {} steps in {:.1} s ({:.3e} particle-steps/s), {} fluid particles at the end",
         t.steps,
         t.total.as_secs_f64(),
-        t.particle_steps as f64 / t.total.as_secs_f64()
+        t.particle_steps as f64 / t.total.as_secs_f64(),
+        rec.fluid.last().map_or(0, |f| f.1)
     );
+    let xr = rec.wall.reattachment();
+    figures_and_csv(args, &cfg, &sim, &rec, xr)?;
 
-    let profile = wall.profile();
-    let csv_path = args.out.join("wall_velocity.csv");
-    let mut csv =
-        std::fs::File::create(&csv_path).map_err(|e| SphError::Output(format!("{}: {e}", csv_path.display())))?;
-    let _ = writeln!(csv, "x_over_h,mean_u_over_U");
-    for (x, u) in &profile {
-        let _ = writeln!(csv, "{x},{u}");
+    let xr_text = xr.map_or("none".to_string(), |x| format!("{x:.3}"));
+    if cfg.is_paper() {
+        // The check: the flow separates at the step and reattaches inside the channel.
+        let ok = xr.is_some();
+        println!(
+            "backward_facing_step: Re {}, Xr/H = {xr_text} (experiment 6.0){}",
+            cfg.re,
+            if ok { "" } else { ": FAILED (no reattachment inside the channel)" }
+        );
+        return Ok(ok);
     }
-    let xr = wall.reattachment();
-    let fig = args.out.join("wall_velocity.png");
     let reference = step::erturk(cfg.re);
-    let mut curves = vec![("u = 0", vec![(0.0, 0.0), (cfg.length, 0.0)], RGBColor(0, 0, 0))];
-    if let Some(x) = reference {
-        curves.push(("Erturk x_r", vec![(x, -0.1), (x, 0.1)], RGBColor(40, 40, 200)));
-    }
-    figures::lines(
-        &fig,
-        "near-wall velocity behind the step (time average)",
-        "x / h",
-        "u / U",
-        &curves,
-        &[("SPH, first particle row", profile.clone(), RGBColor(200, 40, 40))],
-    )?;
-    // Velocity along the flow over the whole channel at the end (the paper's Fig. 10 field).
-    let p = sim.particles();
-    let pts: Vec<(f64, f64, RGBColor)> = p
-        .alive_indices()
-        .map(|i| {
-            let x = p.pos()[i];
-            let c = match p.status()[i] {
-                LifeStatus::Adult | LifeStatus::NewBorn | LifeStatus::Dying => figures::ramp(p.vel()[i][0] / 1.5),
-                s => figures::status_colour(s),
-            };
-            (x[0], x[1], c)
-        })
-        .collect();
-    let field = args.out.join("velocity_u.png");
-    figures::scatter(
-        &field,
-        &format!("u / U at t = {:.0} h/U (blue −1.5, white 0, red 1.5)", sim.time()),
-        &pts,
-        (-0.5, cfg.length + 0.5),
-        (-0.4, 2.4),
-        (1600, 0),
-        &[],
-        2,
-    )?;
     let ok = match (xr, reference) {
         (Some(x), Some(r)) => (x / r - 1.0).abs() <= 0.10,
         _ => false,
     };
-    let xr_text = xr.map_or("none".to_string(), |x| format!("{x:.3}"));
     match reference {
         Some(r) => println!(
             "backward_facing_step: Re {}, Xr/h = {xr_text} (Erturk {r}){}",
@@ -162,6 +181,142 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         ),
         None => println!("backward_facing_step: Re {}, Xr/h = {xr_text} (Erturk: not tabulated at this Re)", cfg.re),
     }
-    println!("  figures {}, {}; wall velocity {}", fig.display(), field.display(), csv_path.display());
     Ok(ok)
+}
+
+fn figures_and_csv(
+    args: &Args,
+    cfg: &step::Config,
+    sim: &Simulation<2, QuinticSpline>,
+    rec: &step::Records,
+    xr: Option<f64>,
+) -> sphkit::Result<()> {
+    let g = cfg.geometry;
+    let (xs, ys) = ((-g.upstream - 0.5, g.length + 0.5), (-0.4, g.top + 0.4));
+    let profile = rec.wall.profile();
+    let csv_path = args.out.join("wall_velocity.csv");
+    let mut csv = std::fs::File::create(&csv_path).map_err(|e| out_err(&csv_path, e))?;
+    let _ = writeln!(csv, "x_over_h,mean_u_over_U");
+    for (x, u) in &profile {
+        let _ = writeln!(csv, "{x},{u}");
+    }
+    let fig_wall = args.out.join("wall_velocity.png");
+    let mut curves = vec![("u = 0", vec![(0.0, 0.0), (g.length, 0.0)], RGBColor(0, 0, 0))];
+    let reference = if cfg.is_paper() { Some(6.0) } else { step::erturk(cfg.re) };
+    if let Some(x) = reference {
+        let label = if cfg.is_paper() { "experiment Xr" } else { "Erturk x_r" };
+        curves.push((label, vec![(x, -0.1), (x, 0.1)], RGBColor(40, 40, 200)));
+    }
+    if let Some(x) = xr {
+        curves.push(("SPH x_r", vec![(x, -0.1), (x, 0.1)], RGBColor(200, 40, 40)));
+    }
+    figures::lines(
+        &fig_wall,
+        "near-wall velocity behind the step (time average)",
+        "x / h",
+        "u / U",
+        &curves,
+        &[("SPH, first particle row", profile, RGBColor(200, 40, 40))],
+    )?;
+
+    let p = sim.particles();
+    let walls: Vec<(f64, f64, RGBColor)> = p
+        .alive_indices()
+        .filter(|&i| !p.status()[i].is_fluid_like() || p.material()[i] != 0)
+        .map(|i| (p.pos()[i][0], p.pos()[i][1], figures::status_colour(p.status()[i])))
+        .collect();
+    let field = |value: &dyn Fn(usize) -> f64| -> Vec<(f64, f64, RGBColor)> {
+        let mut pts = walls.clone();
+        pts.extend(
+            p.alive_indices()
+                .filter(|&i| p.status()[i].is_fluid_like() && p.material()[i] == 0)
+                .map(|i| (p.pos()[i][0], p.pos()[i][1], figures::ramp(value(i)))),
+        );
+        pts
+    };
+    // Paper Fig. 10: velocity along the flow.
+    let u_scale = 1.5 * cfg.u_max();
+    let fig_u = args.out.join("velocity_u.png");
+    figures::scatter(
+        &fig_u,
+        &format!("u / U at t = {:.0} H/U (blue −{u_scale}, white 0, red {u_scale})", sim.time()),
+        &field(&|i| p.vel()[i][0] / u_scale),
+        xs,
+        ys,
+        (1600, 0),
+        &[],
+        2,
+    )?;
+    // Paper Fig. 14: pressure relative to the outlet (p = 0 there).
+    let p_scale = p
+        .alive_indices()
+        .filter(|&i| p.status()[i] == LifeStatus::Adult && p.material()[i] == 0)
+        .map(|i| p.p()[i].abs())
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    let fig_p = args.out.join("pressure.png");
+    figures::scatter(
+        &fig_p,
+        &format!("p − p_outlet at t = {:.0} H/U (blue −{p_scale:.3}, red {p_scale:.3} ρU²)", sim.time()),
+        &field(&|i| p.p()[i] / p_scale),
+        xs,
+        ys,
+        (1600, 0),
+        &[],
+        2,
+    )?;
+    // Paper Fig. 12: the eddy, as time-averaged velocity vectors.
+    let cells = rec.field.cells();
+    let v_max = cells.iter().map(|c| c.1.norm()).fold(0.0, f64::max).max(1e-12);
+    // Length ∝ √|v|, so that the slow eddy behind the step shows beside the fast jet.
+    let arrows: Vec<_> = cells
+        .iter()
+        .filter(|(_, v)| v.norm() > 0.0)
+        .map(|(c, v)| {
+            let len = 0.9 * rec.field.cell * (v.norm() / v_max).sqrt();
+            ((c[0], c[1]), (v[0] / v.norm() * len, v[1] / v.norm() * len))
+        })
+        .collect();
+    let fig_v = args.out.join("velocity_vectors.png");
+    figures::arrows(
+        &fig_v,
+        &format!(
+            "time-averaged velocity, t = {}–{} H/U (length ∝ √|v|, longest {v_max:.2} U)",
+            cfg.t_average, cfg.t_end
+        ),
+        &arrows,
+        &walls,
+        xs,
+        ys,
+        1600,
+    )?;
+    // Paper Fig. 15: pressure at the step edge over time.
+    let edge_csv = args.out.join("step_edge_pressure.csv");
+    let mut csv = std::fs::File::create(&edge_csv).map_err(|e| out_err(&edge_csv, e))?;
+    let (t_unit, p_unit) =
+        if cfg.is_paper() { (step::PAPER_H_MM / step::PAPER_U_MM_S, step::PAPER_RHO_U2) } else { (1.0, 1.0) };
+    let _ = writeln!(csv, "t_over_H_per_U,p_over_rho_U2,t_s,p_Pa");
+    for &(t, pr) in &rec.edge_pressure {
+        let _ = writeln!(csv, "{t},{pr},{},{}", t * t_unit, pr * p_unit);
+    }
+    let fig_edge = args.out.join("step_edge_pressure.png");
+    figures::lines(
+        &fig_edge,
+        "pressure at the step edge (relative to the outlet)",
+        "t [H/U]",
+        "p / (ρU²)",
+        &[("SPH", rec.edge_pressure.clone(), RGBColor(200, 40, 40))],
+        &[],
+    )?;
+    println!(
+        "  figures {}, {}, {}, {}, {}; CSV {}, {}",
+        fig_u.display(),
+        fig_v.display(),
+        fig_p.display(),
+        fig_edge.display(),
+        fig_wall.display(),
+        csv_path.display(),
+        edge_csv.display()
+    );
+    Ok(())
 }

@@ -9,7 +9,7 @@ mod step;
 fn laminar_step_reattaches_where_erturk_says() {
     let cfg = step::Config::new(100.0);
     let mut sim = step::build(&cfg).unwrap();
-    let wall = step::run(&cfg, &mut sim, 0.25, |_| Ok(())).unwrap();
+    let wall = step::run(&cfg, &mut sim, 0.25, |_| Ok(())).unwrap().wall;
     let xr = wall.reattachment().expect("no recirculation behind the step");
     let reference = step::erturk(100.0).unwrap();
     println!("Re 100: x_r/h = {xr:.3} (Erturk {reference})");

@@ -117,6 +117,49 @@ pub fn scatter(
     root.present().map_err(err)
 }
 
+/// An arrow: tail and vector, in data units.
+pub type Arrow = ((f64, f64), (f64, f64));
+
+/// Arrows `(tail, vector)` in data units over a background of coloured points (walls), equal
+/// axis scales, `width` pixels wide.
+pub fn arrows(
+    path: &Path,
+    caption: &str,
+    arrows: &[Arrow],
+    background: &[(f64, f64, RGBColor)],
+    x: (f64, f64),
+    y: (f64, f64),
+    width: u32,
+) -> sphkit::Result<()> {
+    let text = font_available();
+    let aspect = (y.1 - y.0) / (x.1 - x.0);
+    let height = ((width as f64 * aspect) as u32 + if text { 90 } else { 20 }).max(120);
+    let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut b = ChartBuilder::on(&root);
+    b.margin(10);
+    if text {
+        b.caption(caption, ("sans-serif", 20)).x_label_area_size(30).y_label_area_size(45);
+    }
+    let mut chart = b.build_cartesian_2d(x.0..x.1, y.0..y.1).map_err(err)?;
+    if text {
+        chart.configure_mesh().disable_mesh().draw().map_err(err)?;
+    }
+    chart.draw_series(background.iter().map(|&(px, py, c)| Circle::new((px, py), 2, c.filled()))).map_err(err)?;
+    for &((x0, y0), (vx, vy)) in arrows {
+        let tip = (x0 + vx, y0 + vy);
+        // Head: two strokes at ±25° back from the tip, a third of the shaft long.
+        let (c, s) = (25f64.to_radians().cos(), 25f64.to_radians().sin());
+        let (bx, by) = (-vx / 3.0, -vy / 3.0);
+        let left = (tip.0 + c * bx - s * by, tip.1 + s * bx + c * by);
+        let right = (tip.0 + c * bx + s * by, tip.1 - s * bx + c * by);
+        chart
+            .draw_series(std::iter::once(PathElement::new(vec![(x0, y0), tip, left, tip, right], BLACK)))
+            .map_err(err)?;
+    }
+    root.present().map_err(err)
+}
+
 /// Line plot of several series, with points for the second kind (e.g. SPH samples vs analytic).
 pub fn lines(
     path: &Path,
@@ -134,6 +177,13 @@ pub fn lines(
         x1 = x1.max(x);
         y0 = y0.min(y);
         y1 = y1.max(y);
+    }
+    if !(x0.is_finite() && x1.is_finite() && y0.is_finite() && y1.is_finite()) {
+        // Nothing finite to draw (plotters would spin on an infinite range): say so instead.
+        return Err(sphkit::SphError::Output(format!("{}: no finite data to plot", path.display())));
+    }
+    if x1 <= x0 {
+        x1 = x0 + 1.0;
     }
     let pad = 0.05 * (y1 - y0).max(1e-12);
     let root = BitMapBackend::new(path, (800, 520)).into_drawing_area();

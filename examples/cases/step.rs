@@ -1,11 +1,11 @@
-//! Laminar backward-facing step (Gartling 1990 geometry, Erturk 2008 data; validation.md
-//! section 3), shared by the `backward_facing_step` example and its coarse test.
+//! Backward-facing step (validation.md section 3), shared by the `backward_facing_step` example
+//! and its coarse test: the laminar mode (Gartling 1990 geometry, Erturk 2008 data) and the
+//! paper's Re = 5000 case (section 5.1).
 //!
-//! Non-dimensional: step height 1, inlet channel `1 < y < 2` ending at the step edge `x = 0`,
-//! downstream channel `0 < y < 2` up to `x = length`; parabolic inlet profile with mean velocity
-//! 1 (centreline 1.5) through the lifecycle inlet at the step edge; killers at the outlet.
-//! `Re = U · 2h / ν` with `U` the mean inlet velocity and `2h` the downstream height, so
-//! `ν = 2 / Re`.
+//! Non-dimensional: step height 1, mean inlet velocity `U = 1`. Laminar: inlet channel
+//! `1 < y < 2` ending at the step edge `x = 0`, downstream channel `0 < y < 2`, parabolic inlet
+//! profile through the lifecycle inlet at the step edge, `Re = U · 2h / ν`. Paper: the inlet 4H
+//! before the step, channel 5H wide, uniform inlet, `Re = U H / ν`. Killers at the outlet.
 
 #![allow(dead_code)]
 
@@ -13,7 +13,7 @@ use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, Simulation
 use sphkit_boundaries::profiles::{self, VelocityFn};
 use sphkit_boundaries::{Inlet, Lifecycle, Outlet};
 use sphkit_kernels::QuinticSpline;
-use sphkit_materials::NewtonianFluid;
+use sphkit_materials::{JaumannElastic, NewtonianFluid};
 
 /// Wall (and mother) layers: the quintic support is 3h with h = dx.
 pub const LAYERS: usize = 3;
@@ -39,15 +39,70 @@ pub fn erturk(re: f64) -> Option<f64> {
     ERTURK.iter().find(|(r, _)| (r - re).abs() < 1e-9).map(|&(_, x)| x)
 }
 
-/// Set-up of a laminar step run.
+/// Shape of the channel, in step heights: the inlet channel `[-upstream, 0] × [1, top]` ends at
+/// the step edge `(0, 1)`; the downstream channel is `[0, length] × [0, top]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Geometry {
+    /// Length of the inlet channel before the step (0: the inlet is at the step edge).
+    pub upstream: f64,
+    /// Height of the downstream channel (the inlet channel is `top − 1` high).
+    pub top: f64,
+    /// Downstream length from the step.
+    pub length: f64,
+}
+
+/// The inlet profile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Profile {
+    /// Parabola over the inlet height with the mean velocity `U`.
+    Parabolic,
+    /// Uniform velocity `U`.
+    Uniform,
+}
+
+/// The wall of the paper's case (section 5.1): steel, inner layer free, outer layers fixed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElasticWall {
+    /// Wall density over the fluid's.
+    pub density: f64,
+    /// Young's modulus in units of `ρ U²`.
+    pub youngs: f64,
+    /// Poisson's ratio.
+    pub poisson: f64,
+}
+
+impl ElasticWall {
+    /// Steel of the paper (ρ = 7.83e-3 g/mm³, E = 2.07e11 Pa, ν = 0.3) against water-like fluid
+    /// (ρ = 1e-3 g/mm³) at U = 16666 mm/s, i.e. ρU² = 2.78e5 Pa.
+    pub fn paper_steel() -> Self {
+        Self { density: 7.83, youngs: 2.07e11 / PAPER_RHO_U2, poisson: 0.3 }
+    }
+}
+
+/// `ρ U²` of the paper's Re = 5000 case in Pa (ρ = 1000 kg/m³, U = 16.666 m/s).
+pub const PAPER_RHO_U2: f64 = 1000.0 * 16.666 * 16.666;
+/// Step height of the paper's case in mm.
+pub const PAPER_H_MM: f64 = 3.0;
+/// Mean inlet velocity of the paper's case in mm/s.
+pub const PAPER_U_MM_S: f64 = 16666.0;
+
+/// Set-up of a step run.
 #[derive(Debug, Clone, Copy)]
 pub struct Config {
-    /// Reynolds number `U · 2h / ν`.
+    /// Reynolds number: `U · 2h / ν` in the laminar (Gartling) geometry, `U H / ν` in the
+    /// paper's.
     pub re: f64,
-    /// Particles across the inlet (the step height).
+    /// Particles across the step height.
     pub n: usize,
-    /// Downstream length in step heights.
-    pub length: f64,
+    /// Channel shape.
+    pub geometry: Geometry,
+    /// Inlet profile.
+    pub profile: Profile,
+    /// Elastic wall (`None`: rigid walls of dummy particles).
+    pub elastic: Option<ElasticWall>,
+    /// δ-SPH density diffusion and particle shifting (and, at high Re, a little artificial
+    /// viscosity) against the particle noise of a WCSPH shear layer.
+    pub regularise: bool,
     /// Simulated time in units of h/U.
     pub t_end: f64,
     /// Start of the time average of the near-wall velocity.
@@ -55,12 +110,43 @@ pub struct Config {
 }
 
 impl Config {
-    /// Defaults for `re`: 10 particles across the step, the downstream channel 4 reattachment
+    /// The laminar mode at `re` (Gartling's geometry: expansion ratio 2, parabolic inlet at
+    /// the step edge): 10 particles across the step, the downstream channel 4 reattachment
     /// lengths long (at least 12 h), two flow-throughs of it, averaged over the second half.
     pub fn new(re: f64) -> Self {
         let xr = erturk(re).unwrap_or(0.0135 * re + 1.6);
         let length = (4.0 * xr).max(12.0).ceil();
-        Self { re, n: 10, length, t_end: 2.0 * length, t_average: length }
+        Self {
+            re,
+            n: 10,
+            geometry: Geometry { upstream: 0.0, top: 2.0, length },
+            profile: Profile::Parabolic,
+            elastic: None,
+            regularise: false,
+            t_end: 2.0 * length,
+            t_average: length,
+        }
+    }
+
+    /// The paper's case (section 5.1): step length 4H before the step, channel 5H wide, 20H
+    /// long in all, Re = U H / ν = 5000, uniform inlet; 8 particles per step height (the paper
+    /// averages 7820 particles, about 9 per H), two flow-throughs, averaged over the second.
+    pub fn paper() -> Self {
+        Self {
+            re: 5000.0,
+            n: 8,
+            geometry: Geometry { upstream: 4.0, top: 5.0, length: 16.0 },
+            profile: Profile::Uniform,
+            elastic: None,
+            regularise: true,
+            t_end: 40.0,
+            t_average: 20.0,
+        }
+    }
+
+    /// Whether this is the paper's high-Reynolds set-up (Re defined on H, not on 2h).
+    pub fn is_paper(&self) -> bool {
+        self.geometry.upstream > 0.0
     }
 
     /// Particle spacing.
@@ -70,91 +156,180 @@ impl Config {
 
     /// Kinematic viscosity.
     pub fn nu(&self) -> f64 {
-        2.0 * U_MEAN / self.re
+        let scale = if self.is_paper() { 1.0 } else { 2.0 };
+        scale * U_MEAN / self.re
     }
 
-    /// Sound speed: ten times the inlet centreline velocity.
+    /// Largest inlet velocity.
+    pub fn u_max(&self) -> f64 {
+        match self.profile {
+            Profile::Parabolic => 1.5 * U_MEAN,
+            Profile::Uniform => U_MEAN,
+        }
+    }
+
+    /// Sound speed: fifteen times the mean inlet velocity (ten times the laminar centreline
+    /// velocity; Mach 0.1 also for the faster jet over the recirculation at high Re).
     pub fn c0(&self) -> f64 {
         15.0 * U_MEAN
     }
+
+    /// Inlet velocity over `1 < y < top`.
+    pub fn inlet_velocity(&self) -> VelocityFn<2> {
+        let g = self.geometry;
+        match self.profile {
+            Profile::Parabolic => profiles::parabolic_channel(
+                Vector::<2>::new(0.0, 0.5 * (1.0 + g.top)),
+                Vector::<2>::x(),
+                0.5 * (g.top - 1.0),
+                1.5 * U_MEAN,
+            )
+            .expect("valid profile"),
+            Profile::Uniform => std::sync::Arc::new(|_, _| Vector::<2>::new(U_MEAN, 0.0)),
+        }
+    }
+
+    /// Whether `x` lies in the fluid domain, extended by `ext` past the inlet and the outlet.
+    fn inside(&self, x: &Vector<2>, ext: f64) -> bool {
+        let g = self.geometry;
+        let inlet = x[0] >= -g.upstream - ext && x[0] < 0.0 && x[1] > 1.0 && x[1] < g.top;
+        let downstream = x[0] >= 0.0 && x[0] < g.length + ext && x[1] > 0.0 && x[1] < g.top;
+        inlet || downstream
+    }
+
+    /// Distance from `x` to the fluid domain extended by `ext` at both ends.
+    fn distance(&self, x: &Vector<2>, ext: f64) -> f64 {
+        let g = self.geometry;
+        let rect = |lo: (f64, f64), hi: (f64, f64)| {
+            let dx = (lo.0 - x[0]).max(x[0] - hi.0).max(0.0);
+            let dy = (lo.1 - x[1]).max(x[1] - hi.1).max(0.0);
+            (dx * dx + dy * dy).sqrt()
+        };
+        let a =
+            if g.upstream > 0.0 || ext > 0.0 { rect((-g.upstream - ext, 1.0), (0.0, g.top)) } else { f64::INFINITY };
+        a.min(rect((0.0, 0.0), (g.length + ext, g.top)))
+    }
 }
 
-/// The inlet's parabola over `1 < y < 2`.
-pub fn inlet_velocity() -> VelocityFn<2> {
-    profiles::parabolic_channel(Vector::<2>::new(0.0, 1.5), Vector::<2>::x(), 0.5, 1.5 * U_MEAN).expect("valid profile")
-}
+/// Group of the free (inner) layer of an elastic wall: probes of the wall's motion.
+pub const FREE_WALL: u32 = 2;
+/// Group of the fixed layers of an elastic wall.
+pub const FIXED_WALL: u32 = 3;
 
-/// Builds the step: walls (bottom, top, step face), mothers and new-borns at the step edge,
-/// killers at the outlet, and the downstream channel filled with its developed parabola (a
-/// channel filled at rest would freeze its first dying particles at zero velocity).
+/// Builds the step: walls (bottom, top, step face), mothers and new-borns at the inlet,
+/// killers at the outlet, and the channel filled with a velocity that carries the inlet's flow
+/// rate (a channel filled at rest would freeze its first dying particles at zero velocity): the
+/// inlet profile over the inlet channel, the developed parabola of the downstream channel after
+/// the step.
 pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
     let dx = cfg.dx();
     let h = dx;
     let rho0 = 1.0;
     let m = rho0 * dx * dx;
-    let n_len = (cfg.length / dx).round() as i64;
-    let length = n_len as f64 * dx;
-    let rows = 2 * cfg.n as i64;
-    let at = |i: i64, j: i64| Vector::<2>::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
-    let velocity = inlet_velocity();
+    let g = cfg.geometry;
+    let ext = LAYERS as f64 * dx;
+    let cell = |v: f64| (v / dx).round() as i64;
+    let (i0, i1) = (cell(-g.upstream) - LAYERS as i64 - 1, cell(g.length) + LAYERS as i64 + 1);
+    let (j0, j1) = (-(LAYERS as i64) - 1, cell(g.top) + LAYERS as i64 + 1);
+    let velocity = cfg.inlet_velocity();
+    let flow_rate = U_MEAN * (g.top - 1.0);
+    let down_max = 1.5 * flow_rate / g.top;
+    let x_in = -g.upstream;
     let mut inits = Vec::new();
-    // Downstream fluid from the second column on (the first holds the new-borns above the step
-    // and adults below it).
-    for i in 0..n_len {
-        for j in 0..rows {
-            let x = at(i, j);
-            if i == 0 && j >= cfg.n as i64 {
-                inits.push(
-                    ParticleInit::new(x, m, rho0, h)
-                        .with_status(LifeStatus::NewBorn)
-                        .with_velocity(velocity(&x, 0.0))
-                        .with_group(0),
-                );
-                continue;
-            }
-            let s = x[1] - 1.0;
-            let u = 0.75 * U_MEAN * (1.0 - s * s);
-            inits.push(ParticleInit::new(x, m, rho0, h).with_velocity(Vector::<2>::new(u, 0.0)));
-        }
-    }
-    let layers = LAYERS as i64;
-    // Bottom and top walls along the whole length, past both ends.
-    for i in -layers..n_len + layers {
-        for k in 0..layers {
-            inits.push(ParticleInit::new(at(i, -1 - k), m, rho0, h).with_status(LifeStatus::Wall));
-            inits.push(ParticleInit::new(at(i, rows + k), m, rho0, h).with_status(LifeStatus::Wall));
-        }
-    }
-    // The step block under the inlet channel.
-    for i in -layers..0 {
-        for j in 0..cfg.n as i64 {
-            inits.push(ParticleInit::new(at(i, j), m, rho0, h).with_status(LifeStatus::Wall));
-        }
-    }
-    // Mothers behind the new-borns; their h sets the birth spacing dx.
     let h_m = Lifecycle::<2>::mother_h_for_spacing(dx, dx, 3.0);
-    for i in -layers..0 {
-        for j in cfg.n as i64..rows {
-            inits.push(ParticleInit::new(at(i, j), m, rho0, h_m).with_status(LifeStatus::Mother).with_group(0));
+    for i in i0..i1 {
+        for j in j0..j1 {
+            let x = Vector::<2>::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+            if cfg.inside(&x, 0.0) {
+                if x[0] < x_in + dx && x[1] > 1.0 {
+                    inits.push(
+                        ParticleInit::new(x, m, rho0, h)
+                            .with_status(LifeStatus::NewBorn)
+                            .with_velocity(velocity(&x, 0.0))
+                            .with_group(0),
+                    );
+                } else {
+                    let v = if x[0] < 0.0 {
+                        velocity(&x, 0.0)
+                    } else {
+                        let s = 2.0 * x[1] / g.top - 1.0;
+                        Vector::<2>::new(down_max * (1.0 - s * s), 0.0)
+                    };
+                    inits.push(ParticleInit::new(x, m, rho0, h).with_velocity(v));
+                }
+            } else if x[0] < x_in && x[0] > x_in - ext && x[1] > 1.0 && x[1] < g.top {
+                // Mothers behind the new-borns; their h sets the birth spacing dx.
+                inits.push(ParticleInit::new(x, m, rho0, h_m).with_status(LifeStatus::Mother).with_group(0));
+            } else if !cfg.inside(&x, ext) {
+                let d = cfg.distance(&x, ext);
+                if d > ext {
+                    continue;
+                }
+                let p = ParticleInit::new(x, m, rho0, h);
+                // An elastic wall away from the inlet and the outlet (an adult solid touching
+                // a killer would start dying); rigid dummy particles there.
+                let elastic = cfg.elastic.filter(|_| x[0] > x_in + dx && x[0] < g.length - 2.0 * dx);
+                inits.push(match elastic {
+                    Some(w) => {
+                        let fixed = d > dx;
+                        let p = ParticleInit::new(x, w.density * dx * dx, w.density, h).with_material(1);
+                        p.with_fixed(fixed).with_group(if fixed { FIXED_WALL } else { FREE_WALL })
+                    }
+                    None => p.with_status(LifeStatus::Wall),
+                });
+            }
         }
     }
     // Killers: one thin column at the outlet.
-    for j in 0..rows {
-        let x = Vector::<2>::new(length, (j as f64 + 0.5) * dx);
+    for j in 0..cell(g.top) {
+        let x = Vector::<2>::new(cell(g.length) as f64 * dx, (j as f64 + 0.5) * dx);
         inits.push(ParticleInit::new(x, m, rho0, 0.3 * dx).with_status(LifeStatus::Killer).with_group(1));
     }
     let lc = Lifecycle::new()
         .inlet(0, Inlet::new("inlet", velocity, rho0))
         .outlet(1, Outlet::new("outlet").with_pressure(0.0));
-    let u_max = 1.5 * U_MEAN;
-    SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
+    let u_max = cfg.u_max();
+    let mut params = SolverParams {
+        wall_repulsion: Some(sphkit::WallRepulsion { strength: u_max * u_max, cutoff: 1.0 }),
+        ..Default::default()
+    };
+    if cfg.regularise {
+        // The shear layer off the step edge scrambles the particles; the noise then acts as a
+        // viscosity of its own. δ-SPH density diffusion and particle shifting keep the pressure
+        // and the particle distribution smooth.
+        params.density_diffusion = Some(0.1);
+        params.particle_shifting = Some(sphkit::ParticleShifting::default());
+    }
+    if cfg.is_paper() {
+        // At Re = 5000 the physical viscosity no longer damps what is left of that noise.
+        params.artificial_viscosity = Some(sphkit::ArtificialViscosity { alpha: 0.02, beta: 0.0 });
+    }
+    let mut b = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
         .material(NewtonianFluid::new(rho0, cfg.c0(), rho0 * cfg.nu())?)
         .boundary(lc)
-        .params(SolverParams {
-            wall_repulsion: Some(sphkit::WallRepulsion { strength: u_max * u_max, cutoff: 1.0 }),
-            ..Default::default()
-        })
-        .build()
+        .params(params);
+    if let Some(w) = cfg.elastic {
+        b = b.material(JaumannElastic::new(w.density, w.youngs, w.poisson)?);
+    }
+    b.build()
+}
+
+/// Pressure at a point: the Shepard (kernel-weighted) average over fluid particles within the
+/// kernel support of `x`; `None` without fluid there.
+pub fn probe_pressure(sim: &Simulation<2, QuinticSpline>, x: &Vector<2>) -> Option<f64> {
+    use sphkit::Kernel;
+    let p = sim.particles();
+    let (mut sw, mut spw) = (0.0, 0.0);
+    for i in p.alive_indices() {
+        if !matches!(p.status()[i], LifeStatus::Adult | LifeStatus::NewBorn) || p.material()[i] != 0 {
+            continue;
+        }
+        let d = (p.pos()[i] - x).norm();
+        let w = <QuinticSpline as Kernel<2>>::w(&QuinticSpline, d, p.h()[i]);
+        sw += w;
+        spw += w * p.p()[i];
+    }
+    (sw > 0.0).then(|| spw / sw)
 }
 
 /// Time-averaged velocity along the lower wall: `(x, mean u)` of the adults in the first row
@@ -169,7 +344,7 @@ pub struct WallVelocity {
 impl WallVelocity {
     /// Empty average for `cfg`.
     pub fn new(cfg: &Config) -> Self {
-        let bins = (cfg.length / cfg.dx()).round() as usize;
+        let bins = (cfg.geometry.length / cfg.dx()).round() as usize;
         Self { sum: vec![0.0; bins], count: vec![0; bins], dx: cfg.dx() }
     }
 
@@ -178,7 +353,7 @@ impl WallVelocity {
         let p = sim.particles();
         for i in p.alive_indices() {
             let x = p.pos()[i];
-            if p.status()[i] != LifeStatus::Adult || x[1] > self.dx || x[0] < 0.0 {
+            if p.status()[i] != LifeStatus::Adult || p.material()[i] != 0 || x[1] > self.dx || x[0] < 0.0 {
                 continue;
             }
             let b = ((x[0] / self.dx) as usize).min(self.sum.len() - 1);
@@ -195,36 +370,126 @@ impl WallVelocity {
             .collect()
     }
 
-    /// Reattachment length: the first place downstream of the recirculation (negative near-wall
-    /// velocity) where the mean near-wall velocity turns positive, linearly interpolated; `None`
-    /// if there is no recirculation or it reaches the outlet.
+    /// Reattachment length: where the mean near-wall velocity turns from backward to forward
+    /// downstream of the core of the primary eddy (the most negative near-wall velocity),
+    /// linearly interpolated; corner eddies and noise near the step, where the near-wall flow
+    /// hovers about zero, are passed over. `None` if nothing flows backward or the eddy reaches
+    /// the outlet.
     pub fn reattachment(&self) -> Option<f64> {
         let prof = self.profile();
-        let first_neg = prof.iter().position(|&(_, u)| u < 0.0)?;
-        prof[first_neg..]
+        let core = prof.iter().enumerate().filter(|(_, p)| p.1 < 0.0).min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))?.0;
+        prof[core..]
             .windows(2)
             .find(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
             .map(|w| w[0].0 + (w[1].0 - w[0].0) * (-w[0].1) / (w[1].1 - w[0].1))
     }
 }
 
-/// Runs `sim` to `cfg.t_end`, averaging the near-wall velocity every `every` from
-/// `cfg.t_average` on; `on_sample` sees the simulation at each sample time.
+/// Time-averaged velocity on a grid of square cells over the channel's bounding box.
+#[derive(Debug, Clone)]
+pub struct FieldAverage {
+    /// Cell size.
+    pub cell: f64,
+    /// Lower-left corner of the grid.
+    pub origin: (f64, f64),
+    /// Cells along x and y.
+    pub shape: (usize, usize),
+    sum: Vec<Vector<2>>,
+    count: Vec<usize>,
+}
+
+impl FieldAverage {
+    /// Empty average over the fluid domain of `cfg`, cells of `cell` step heights.
+    pub fn new(cfg: &Config, cell: f64) -> Self {
+        let g = cfg.geometry;
+        let shape = (((g.length + g.upstream) / cell).ceil() as usize, (g.top / cell).ceil() as usize);
+        Self {
+            cell,
+            origin: (-g.upstream, 0.0),
+            shape,
+            sum: vec![Vector::zeros(); shape.0 * shape.1],
+            count: vec![0; shape.0 * shape.1],
+        }
+    }
+
+    /// Adds the velocities of the adults.
+    pub fn sample(&mut self, sim: &Simulation<2, QuinticSpline>) {
+        let p = sim.particles();
+        for i in p.alive_indices() {
+            if p.status()[i] != LifeStatus::Adult || p.material()[i] != 0 {
+                continue;
+            }
+            let x = p.pos()[i];
+            let (a, b) = (((x[0] - self.origin.0) / self.cell).floor(), ((x[1] - self.origin.1) / self.cell).floor());
+            if a < 0.0 || b < 0.0 || a as usize >= self.shape.0 || b as usize >= self.shape.1 {
+                continue;
+            }
+            let k = b as usize * self.shape.0 + a as usize;
+            self.sum[k] += p.vel()[i];
+            self.count[k] += 1;
+        }
+    }
+
+    /// `(cell centre, mean velocity)` of the cells with samples.
+    pub fn cells(&self) -> Vec<(Vector<2>, Vector<2>)> {
+        (0..self.sum.len())
+            .filter(|&k| self.count[k] > 0)
+            .map(|k| {
+                let (a, b) = (k % self.shape.0, k / self.shape.0);
+                let c = Vector::<2>::new(
+                    self.origin.0 + (a as f64 + 0.5) * self.cell,
+                    self.origin.1 + (b as f64 + 0.5) * self.cell,
+                );
+                (c, self.sum[k] / self.count[k] as f64)
+            })
+            .collect()
+    }
+}
+
+/// What a step run records.
+#[derive(Debug, Clone)]
+pub struct Records {
+    /// Time-averaged near-wall velocity.
+    pub wall: WallVelocity,
+    /// Time-averaged velocity field.
+    pub field: FieldAverage,
+    /// `(t, p)` at the step edge (the corner `(0, 1)`), every sample.
+    pub edge_pressure: Vec<(f64, f64)>,
+    /// `(t, fluid particles)` every sample.
+    pub fluid: Vec<(f64, usize)>,
+}
+
+/// Runs `sim` to `cfg.t_end`, sampling every `every` (averages from `cfg.t_average` on);
+/// `on_sample` sees the simulation at each sample time.
 pub fn run(
     cfg: &Config,
     sim: &mut Simulation<2, QuinticSpline>,
     every: f64,
     mut on_sample: impl FnMut(&Simulation<2, QuinticSpline>) -> Result<()>,
-) -> Result<WallVelocity> {
-    let mut wall = WallVelocity::new(cfg);
+) -> Result<Records> {
+    let mut rec = Records {
+        wall: WallVelocity::new(cfg),
+        field: FieldAverage::new(cfg, 0.25),
+        edge_pressure: Vec::new(),
+        fluid: Vec::new(),
+    };
     let samples = (cfg.t_end / every).round() as usize;
+    // Half a spacing into the fluid from the corner, on the bisector.
+    let edge = Vector::<2>::new(0.5 * cfg.dx(), 1.0 - 0.5 * cfg.dx());
     for k in 1..=samples {
         let t = k as f64 * every;
         sim.run_until(t)?;
         if t >= cfg.t_average - 1e-9 {
-            wall.sample(sim);
+            rec.wall.sample(sim);
+            rec.field.sample(sim);
         }
+        if let Some(p) = probe_pressure(sim, &edge) {
+            rec.edge_pressure.push((t, p));
+        }
+        let p = sim.particles();
+        rec.fluid
+            .push((t, p.alive_indices().filter(|&i| p.status()[i].is_fluid_like() && p.material()[i] == 0).count()));
         on_sample(sim)?;
     }
-    Ok(wall)
+    Ok(rec)
 }

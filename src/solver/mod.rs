@@ -518,17 +518,20 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let shifts = &mut self.wall_scratch;
         let p = &self.particles;
         let (pos, rho, mass, h, status, alive) = (p.pos(), p.rho(), p.mass(), p.h(), p.status(), p.alive());
+        let (mat, material) = (&self.mat, p.material());
         shifts.resize(p.len(), (0.0, 0.0));
         shifts.par_iter_mut().enumerate().for_each(|(i, out)| {
             *out = (rho[i], 0.0);
-            if !alive[i] || status[i] != LifeStatus::Adult {
+            // Fluids only: a solid's density carries its strain, and the solid's neighbours
+            // (another rest density) would pollute a fluid's average.
+            if !alive[i] || status[i] != LifeStatus::Adult || mat[material[i]].has_state {
                 return;
             }
             let w0 = kernel.w(0.0, h[i]);
             let (mut num, mut den) = (mass[i] * w0, mass[i] / rho[i] * w0);
             for &j in nl.of(i) {
                 let j = j as usize;
-                if status[j].is_marker() {
+                if status[j].is_marker() || mat[material[j]].has_state {
                     continue;
                 }
                 let w = kernel.w(pb.min_image(pos[i] - pos[j]).norm(), 0.5 * (h[i] + h[j]));
@@ -552,6 +555,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let p = &self.particles;
         let (pos, vel, rho, mass, h, status, alive, fixed) =
             (p.pos(), p.vel(), p.rho(), p.mass(), p.h(), p.status(), p.alive(), p.fixed());
+        let (mat, material) = (&self.mat, p.material());
         shifts.resize(p.len(), Vector::zeros());
         let u_max = (0..p.len())
             .into_par_iter()
@@ -560,7 +564,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             .reduce(|| 0.0, f64::max);
         shifts.par_iter_mut().enumerate().for_each(|(i, dr)| {
             *dr = Vector::zeros();
-            if !alive[i] || fixed[i] || status[i] != LifeStatus::Adult {
+            // Fluids only: a shifted solid particle would carry its stress to a place it was
+            // never strained to.
+            if !alive[i] || fixed[i] || status[i] != LifeStatus::Adult || mat[material[i]].has_state {
                 return;
             }
             let dx = (mass[i] / rho[i]).powf(1.0 / D as f64);

@@ -14,7 +14,8 @@ pub struct ArtificialViscosity {
 }
 
 /// Fickian particle shifting (Lind et al. 2012, with the anti-clumping term of Skillen et al.
-/// 2013): after each drift, adults move by `δr_i = −A h U dt Σ_j V_j (1 + R (W_ij/W(Δx_i))^n) ∇_i W_ij`,
+/// 2013): after each drift, fluid adults (materials without a state; solids keep their place)
+/// move by `δr_i = −A h U dt Σ_j V_j (1 + R (W_ij/W(Δx_i))^n) ∇_i W_ij`,
 /// with `Δx_i = (m_i/ρ_i)^{1/D}`. As in δ⁺-SPH (Sun et al. 2017) the velocity scale `U` is the
 /// largest particle speed, not the local one, so that particles are also kept regular at
 /// stagnation points, where the flow stretches the distribution most and the local speed is nil.
@@ -124,7 +125,8 @@ pub struct SolverParams<const D: usize> {
     /// that it is exact for linear velocity fields even where the support is truncated: at the
     /// free surfaces of a thin solid, whose outer fibres carry the bending stress.
     pub gradient_correction: bool,
-    /// Re-initialise the density of adults every this many steps with the Shepard-filtered
+    /// Re-initialise the density of fluid adults (solids keep theirs, and are left out of the
+    /// fluid's sums) every this many steps with the Shepard-filtered
     /// summation `ρ_i = Σ m_j W_ij / Σ (m_j/ρ_j) W_ij` (Colagrossi & Landrini 2003); 0: never.
     /// A kernel average normalised by the particle volumes, exact for a uniform density: it
     /// removes the density noise the continuity equation accumulates when particles are born,

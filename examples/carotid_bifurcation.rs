@@ -1,0 +1,259 @@
+//! Idealised carotid bifurcation (paper section 5.2; validation.md section 6), 3D.
+//!
+//! The vessel (CCA 6.82 mm, ICA with its bulb tapering to 4.9 mm, ECA 4.32 mm, 45° between the
+//! branches) is generated in code and starts empty. Blood enters through the lifecycle inlet at
+//! the CCA with a Womersley profile (α = 4.7) whose centreline velocity peaks at 327 mm/s at
+//! systole, and leaves through killers at both outlets. The vessel fills for `--t-fill` seconds,
+//! then one heartbeat of 0.8 s is recorded every 0.02 s: velocity magnitude on the mid-plane at
+//! systole (paper Fig. 20), pressure at the bifurcation apex over the beat (Fig. 25), flow rate
+//! through each outlet and the ICA:ECA split. Walls are rigid (three layers of dummy
+//! particles); pressures are relative to the outlets'. Exits non-zero if fluid leaks through
+//! the wall or an outlet carries no flow.
+//!
+//! ```text
+//! cargo run --release --example carotid_bifurcation [-- --full --vtk --out out/carotid]
+//! ```
+
+#[path = "cases/carotid.rs"]
+mod carotid;
+#[path = "cases/cli.rs"]
+mod cli;
+#[path = "cases/figures.rs"]
+mod figures;
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::Parser;
+use indicatif::{ProgressBar, ProgressStyle};
+use plotters::style::RGBColor;
+use sphkit::output::VtkSeries;
+use sphkit::{LifeStatus, SphError, Vector};
+
+#[derive(Parser, Debug)]
+#[command(about = "Idealised carotid bifurcation with a pulsatile Womersley inlet")]
+struct Args {
+    /// Particle spacing in mm (default 1.25: coarse, to fit one beat in minutes).
+    #[arg(long)]
+    dx: Option<f64>,
+    /// A finer vessel: dx = 0.5 mm (about 14 particles across the CCA).
+    #[arg(long)]
+    full: bool,
+    /// Filling time before the recorded heartbeat, in s (default 0.6).
+    #[arg(long)]
+    t_fill: Option<f64>,
+    /// Recorded part of the heartbeat (1: the whole beat; less for a quick look).
+    #[arg(long, default_value_t = 1.0)]
+    beat: f64,
+    /// Output folder: CSV, figures, VTK frames with --vtk.
+    #[arg(long, default_value = "out/carotid_bifurcation")]
+    out: PathBuf,
+    /// Write a VTK frame every 0.02 s.
+    #[arg(long)]
+    vtk: bool,
+}
+
+fn main() {
+    let args = Args::parse();
+    cli::finish("carotid_bifurcation", run(&args));
+}
+
+/// One output sample.
+struct Sample {
+    t: f64,
+    q_in: f64,
+    q_out: [f64; 2],
+    p_apex: Option<f64>,
+    fluid: usize,
+}
+
+fn run(args: &Args) -> sphkit::Result<bool> {
+    let mut cfg = carotid::Config::new();
+    if args.full {
+        cfg.dx = 0.5;
+    }
+    cfg.dx = args.dx.unwrap_or(cfg.dx);
+    cfg.t_fill = args.t_fill.unwrap_or(cfg.t_fill);
+    let (mut sim, stats, geo) = carotid::build(&cfg)?;
+    let (womersley, q0) = carotid::inlet_profile(&cfg)?;
+    let walls = sim.particles().count_status(LifeStatus::Wall);
+    println!(
+        "carotid_bifurcation: {} particles ({walls} wall), dx = {} mm{}, inlet α = {:.2}, mean CCA flow {:.2} mL/s, dt = {:.2e} s, {:.0} steps",
+        sim.particles().len(),
+        cfg.dx,
+        if cfg.dx > 0.75 { " (coarse default; --full: 0.5 mm)" } else { "" },
+        womersley.alpha(),
+        q0 * 1e-3,
+        sim.dt(),
+        (cfg.t_fill + args.beat * carotid::BEAT) / sim.dt()
+    );
+    std::fs::create_dir_all(&args.out).map_err(|e| SphError::Output(format!("{}: {e}", args.out.display())))?;
+    let mut series = if args.vtk { Some(VtkSeries::new(&args.out, "carotid")?) } else { None };
+    let t_end = cfg.t_fill + args.beat * carotid::BEAT;
+    let n_samples = (t_end / cfg.every).round() as usize;
+    let bar = ProgressBar::new(n_samples as u64);
+    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} outputs [{elapsed_precise} / {eta}]").unwrap());
+    // Probe half a spacing upstream of the flow divider's apex.
+    let bis = (geo.apex - Vector::<3>::new(0.0, 0.0, carotid::L_CCA)).normalize();
+    let probe = geo.apex - bis * cfg.dx;
+    let mut samples: Vec<Sample> = Vec::new();
+    let (mut last_in, mut last_out) = (0.0, [0.0; 2]);
+    let mut leaked = 0usize;
+    let mut systole_fig = None;
+    for k in 1..=n_samples {
+        let t = k as f64 * cfg.every;
+        sim.run_until(t)?;
+        let (m_in, m_out) = {
+            let s = stats.lock().unwrap();
+            (s.inlets[0].total_mass, [s.outlets[0].total_mass, s.outlets[1].total_mass])
+        };
+        let to_q = |dm: f64| dm / carotid::RHO / cfg.every;
+        let p = sim.particles();
+        let fluid = p.alive_indices().filter(|&i| p.status()[i].is_fluid_like()).count();
+        leaked = leaked.max(
+            p.alive_indices()
+                .filter(|&i| p.status()[i] == LifeStatus::Adult && geo.signed_distance(&p.pos()[i]) > cfg.dx)
+                .count(),
+        );
+        samples.push(Sample {
+            t,
+            q_in: to_q(m_in - last_in),
+            q_out: [to_q(m_out[0] - last_out[0]), to_q(m_out[1] - last_out[1])],
+            p_apex: carotid::probe_pressure(&sim, &probe),
+            fluid,
+        });
+        (last_in, last_out) = (m_in, m_out);
+        if let Some(s) = series.as_mut() {
+            s.write(sim.particles(), t)?;
+        }
+        // Paper Fig. 20: velocity magnitude on the mid-plane at systole.
+        if systole_fig.is_none() && t >= cfg.t_fill + carotid::SYSTOLE - 1e-9 {
+            systole_fig = Some(mid_plane(args, &sim, cfg.dx, t - cfg.t_fill)?);
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let tm = sim.timings();
+    println!(
+        "  {} steps in {:.1} s ({:.3e} particle-steps/s)",
+        tm.steps,
+        tm.total.as_secs_f64(),
+        tm.particle_steps as f64 / tm.total.as_secs_f64()
+    );
+
+    let csv_path = args.out.join("carotid.csv");
+    let mut csv =
+        std::fs::File::create(&csv_path).map_err(|e| SphError::Output(format!("{}: {e}", csv_path.display())))?;
+    let _ = writeln!(csv, "t_s,beat_time_s,q_cca_mm3_s,q_ica_mm3_s,q_eca_mm3_s,p_bifurcation_Pa,fluid_particles");
+    for s in &samples {
+        let p = s.p_apex.map_or(String::new(), |p| p.to_string());
+        let _ = writeln!(csv, "{},{},{},{},{},{p},{}", s.t, s.t - cfg.t_fill, s.q_in, s.q_out[0], s.q_out[1], s.fluid);
+    }
+    // The recorded beat.
+    let beat: Vec<&Sample> = samples.iter().filter(|s| s.t > cfg.t_fill + 1e-9).collect();
+    let (v_ica, v_eca) = beat.iter().fold((0.0, 0.0), |(a, b), s| (a + s.q_out[0], b + s.q_out[1]));
+    let (v_in, v_out) = beat.iter().fold((0.0, 0.0), |(a, b), s| (a + s.q_in, b + s.q_out[0] + s.q_out[1]));
+    let share = if v_ica + v_eca > 0.0 { 100.0 * v_ica / (v_ica + v_eca) } else { f64::NAN };
+    let pressure: Vec<(f64, f64)> = beat.iter().filter_map(|s| s.p_apex.map(|p| (s.t - cfg.t_fill, p))).collect();
+    let peak_p = pressure.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    let fig_p = args.out.join("bifurcation_pressure.png");
+    figures::lines(
+        &fig_p,
+        "pressure at the bifurcation apex (relative to the outlets)",
+        "time in the beat [s]",
+        "p [Pa]",
+        &[("SPH", pressure.clone(), RGBColor(200, 40, 40))],
+        &[],
+    )?;
+    let series_of = |f: &dyn Fn(&Sample) -> f64| -> Vec<(f64, f64)> {
+        beat.iter().map(|s| (s.t - cfg.t_fill, f(s) * 1e-3)).collect()
+    };
+    let inflow: Vec<(f64, f64)> =
+        (0..=80).map(|k| k as f64 * 0.01).map(|t| (t, womersley.flow_rate(t + cfg.t_fill) * 1e-3)).collect();
+    let fig_q = args.out.join("outlet_flow.png");
+    figures::lines(
+        &fig_q,
+        "flow rate over the beat",
+        "time in the beat [s]",
+        "Q [mL/s]",
+        &[("prescribed CCA inflow", inflow, RGBColor(0, 0, 0))],
+        &[
+            ("CCA births", series_of(&|s| s.q_in), RGBColor(120, 120, 120)),
+            ("ICA", series_of(&|s| s.q_out[0]), RGBColor(200, 40, 40)),
+            ("ECA", series_of(&|s| s.q_out[1]), RGBColor(40, 80, 220)),
+        ],
+    )?;
+    println!(
+        "  over the beat: in {:.2} mL, out {:.2} mL (ICA {:.2}, ECA {:.2}); fluid particles at the end {}; leaked through the wall: {leaked}",
+        v_in * cfg.every * 1e-3,
+        v_out * cfg.every * 1e-3,
+        v_ica * cfg.every * 1e-3,
+        v_eca * cfg.every * 1e-3,
+        samples.last().map_or(0, |s| s.fluid)
+    );
+    let ok = leaked == 0 && v_ica > 0.0 && v_eca > 0.0 && !pressure.is_empty();
+    println!(
+        "carotid_bifurcation: particles {}, ICA:ECA split {:.0}:{:.0}, peak bifurcation pressure {:.0} Pa{}",
+        sim.particles().n_alive(),
+        share,
+        100.0 - share,
+        peak_p,
+        if ok { "" } else { ": FAILED" }
+    );
+    println!(
+        "  figures {}, {}, {}; CSV {}",
+        systole_fig.map_or("(no systole frame)".to_string(), |p: PathBuf| p.display().to_string()),
+        fig_p.display(),
+        fig_q.display(),
+        csv_path.display()
+    );
+    Ok(ok)
+}
+
+/// Velocity magnitude of the particles within a spacing of the y = 0 plane.
+fn mid_plane(
+    args: &Args,
+    sim: &sphkit::Simulation<3, sphkit_kernels::QuinticSpline>,
+    dx: f64,
+    beat_time: f64,
+) -> sphkit::Result<PathBuf> {
+    let p = sim.particles();
+    let slab: Vec<usize> = p.alive_indices().filter(|&i| p.pos()[i][1].abs() < dx).collect();
+    let v_max = slab
+        .iter()
+        .filter(|&&i| p.status()[i].is_fluid_like())
+        .map(|&i| p.vel()[i].norm())
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    let pts: Vec<(f64, f64, RGBColor)> = slab
+        .iter()
+        .map(|&i| {
+            let x = p.pos()[i];
+            let c = if p.status()[i].is_fluid_like() {
+                figures::ramp(2.0 * p.vel()[i].norm() / v_max - 1.0)
+            } else {
+                figures::status_colour(p.status()[i])
+            };
+            (x[0], x[2], c)
+        })
+        .collect();
+    let (xs, zs) = pts.iter().fold(((f64::INFINITY, f64::NEG_INFINITY), (f64::INFINITY, f64::NEG_INFINITY)), |a, q| {
+        ((a.0 .0.min(q.0), a.0 .1.max(q.0)), (a.1 .0.min(q.1), a.1 .1.max(q.1)))
+    });
+    let path = args.out.join("systole_velocity.png");
+    figures::scatter(
+        &path,
+        &format!(
+            "|v| on the mid-plane at t = {beat_time:.2} s (blue 0, white {:.0}, red {:.0} mm/s)",
+            0.5 * v_max,
+            v_max
+        ),
+        &pts,
+        (xs.0 - 1.0, xs.1 + 1.0),
+        (zs.0 - 1.0, zs.1 + 1.0),
+        (900, 0),
+        &[],
+        3,
+    )?;
+    Ok(path)
+}
