@@ -154,6 +154,15 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         t.particle_steps as f64 / t.total.as_secs_f64(),
         rec.fluid.last().map_or(0, |f| f.1)
     );
+    if cfg.elastic.is_some() {
+        let p = sim.particles();
+        let moved = p
+            .alive_indices()
+            .filter(|&i| p.group()[i] == step::FREE_WALL)
+            .map(|i| (p.pos()[i] - p.init_pos()[i]).norm())
+            .fold(0.0, f64::max);
+        println!("  largest displacement of the free wall layer: {moved:.3e} H ({:.3e} mm)", moved * step::PAPER_H_MM);
+    }
     let xr = rec.wall.reattachment();
     figures_and_csv(args, &cfg, &sim, &rec, xr)?;
 

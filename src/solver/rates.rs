@@ -241,7 +241,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 // Continuity with the neighbour's true velocity (zero for a fixed wall).
                 drho += mj * (vel[i] - vel[j]).dot(&gw);
                 if let Some(delta) = delta {
-                    if status[j].is_fluid_like() {
+                    // Between particles of one material only: across an interface the density
+                    // jump is physical (blood against a steel wall: 1 against 7.83), not noise.
+                    if status[j].is_fluid_like() && material[j] == material[i] {
                         drho += delta * hb * mi.c0 * 2.0 * (rj - ri) * (-r.dot(&gw)) / (r2 + 0.01 * hb * hb) * mj / rj;
                     }
                 }
@@ -308,7 +310,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 let (mut sw, mut spw, mut sv) = (0.0, 0.0, Vector::<D>::zeros());
                 for &j in nl.of(i) {
                     let j = j as usize;
-                    if !status[j].is_fluid_like() {
+                    // Fluid only: a solid beside the wall (an elastic wall ending on a rigid
+                    // one) carries its own stress, not the fluid pressure the wall mirrors.
+                    if !status[j].is_fluid_like() || mat[material[j]].has_state {
                         continue;
                     }
                     let r = pb.min_image(pos[i] - pos[j]);
