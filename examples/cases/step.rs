@@ -229,7 +229,9 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
     let g = cfg.geometry;
     let ext = LAYERS as f64 * dx;
     let cell = |v: f64| (v / dx).round() as i64;
-    let (i0, i1) = (cell(-g.upstream) - LAYERS as i64 - 1, cell(g.length) + LAYERS as i64 + 1);
+    // No further than the wall layers past either end: a wall column across the channel
+    // behind the killers would close the outlet.
+    let (i0, i1) = (cell(-g.upstream) - LAYERS as i64, cell(g.length) + LAYERS as i64);
     let (j0, j1) = (-(LAYERS as i64) - 1, cell(g.top) + LAYERS as i64 + 1);
     let velocity = cfg.inlet_velocity();
     let flow_rate = U_MEAN * (g.top - 1.0);
