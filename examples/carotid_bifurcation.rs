@@ -119,7 +119,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
             t,
             q_in: to_q(m_in - last_in),
             q_out: [to_q(m_out[0] - last_out[0]), to_q(m_out[1] - last_out[1])],
-            p_apex: carotid::probe_pressure(&sim, &probe),
+            p_apex: sim.probe_pressure(&probe),
             fluid,
         });
         (last_in, last_out) = (m_in, m_out);

@@ -10,9 +10,7 @@
 #![allow(dead_code)]
 
 use sphkit::geometry::lattice;
-use sphkit::{
-    Kernel, LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector,
-};
+use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};
 use sphkit_boundaries::profiles::{VelocityFn, Womersley, WomersleyGeometry};
 use sphkit_boundaries::{Inlet, Lifecycle, LifecycleStats, Outlet};
 use sphkit_kernels::QuinticSpline;
@@ -303,19 +301,4 @@ pub fn build(cfg: &Config) -> Result<(Simulation<3, QuinticSpline>, Arc<Mutex<Li
         .params(params)
         .build()?;
     Ok((sim, stats, g))
-}
-
-/// Fluid pressure at `x`: Shepard average over the fluid particles within the kernel support.
-pub fn probe_pressure(sim: &Simulation<3, QuinticSpline>, x: &Vector<3>) -> Option<f64> {
-    let p = sim.particles();
-    let (mut sw, mut spw) = (0.0, 0.0);
-    for i in p.alive_indices() {
-        if !matches!(p.status()[i], LifeStatus::Adult | LifeStatus::NewBorn) {
-            continue;
-        }
-        let w = <QuinticSpline as Kernel<3>>::w(&QuinticSpline, (p.pos()[i] - x).norm(), p.h()[i]);
-        sw += w;
-        spw += w * p.p()[i];
-    }
-    (sw > 0.0).then(|| spw / sw)
 }

@@ -316,24 +316,6 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
     b.build()
 }
 
-/// Pressure at a point: the Shepard (kernel-weighted) average over fluid particles within the
-/// kernel support of `x`; `None` without fluid there.
-pub fn probe_pressure(sim: &Simulation<2, QuinticSpline>, x: &Vector<2>) -> Option<f64> {
-    use sphkit::Kernel;
-    let p = sim.particles();
-    let (mut sw, mut spw) = (0.0, 0.0);
-    for i in p.alive_indices() {
-        if !matches!(p.status()[i], LifeStatus::Adult | LifeStatus::NewBorn) || p.material()[i] != 0 {
-            continue;
-        }
-        let d = (p.pos()[i] - x).norm();
-        let w = <QuinticSpline as Kernel<2>>::w(&QuinticSpline, d, p.h()[i]);
-        sw += w;
-        spw += w * p.p()[i];
-    }
-    (sw > 0.0).then(|| spw / sw)
-}
-
 /// Time-averaged velocity along the lower wall: `(x, mean u)` of the adults in the first row
 /// above it, binned by particle spacing from the step to the outlet.
 #[derive(Debug, Clone, Default)]
@@ -485,7 +467,7 @@ pub fn run(
             rec.wall.sample(sim);
             rec.field.sample(sim);
         }
-        if let Some(p) = probe_pressure(sim, &edge) {
+        if let Some(p) = sim.probe_pressure(&edge) {
             rec.edge_pressure.push((t, p));
         }
         let p = sim.particles();

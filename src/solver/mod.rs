@@ -303,6 +303,24 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         &self.periodic
     }
 
+    /// Fluid pressure at a point (a probe): the Shepard (kernel-weighted) average over the
+    /// adult and new-born particles of fluid materials (no state) whose support reaches `x`;
+    /// `None` where none does. Visits every particle: for sampling, not for the step loop.
+    pub fn probe_pressure(&self, x: &Vector<D>) -> Option<f64> {
+        let p = &self.particles;
+        let (mut sw, mut spw) = (0.0, 0.0);
+        for i in p.alive_indices() {
+            if !matches!(p.status()[i], LifeStatus::Adult | LifeStatus::NewBorn) || self.mat[p.material()[i]].has_state
+            {
+                continue;
+            }
+            let w = self.kernel.w(self.periodic.min_image(p.pos()[i] - x).norm(), p.h()[i]);
+            sw += w;
+            spw += w * p.p()[i];
+        }
+        (sw > 0.0).then(|| spw / sw)
+    }
+
     /// Energy held by the hourglass-control springs at the last force evaluation,
     /// `Σ_pairs c_ij (δ_ij + δ_ji)²/4` (see [`HourglassControl`]); the pair force is its
     /// gradient with the deformation gradients held fixed. Zero without hourglass control.
