@@ -28,7 +28,7 @@ use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::style::RGBColor;
 use sphkit::output::VtkSeries;
-use sphkit::{LifeStatus, SphError, Vector};
+use sphkit::{LifeStatus, SphError};
 
 #[derive(Parser, Debug)]
 #[command(about = "Idealised carotid bifurcation with a pulsatile Womersley inlet")]
@@ -51,6 +51,14 @@ struct Args {
     /// Write a VTK frame every 0.02 s.
     #[arg(long)]
     vtk: bool,
+    /// Take the vessel from STL instead: one ASCII file with `solid` blocks named `wall…`,
+    /// `inlet…` and `outlet…` (e.g. `outlet_ICA`), or several files, one patch each, named by
+    /// their file stems. Repeat the flag for several files.
+    #[arg(long)]
+    stl: Vec<PathBuf>,
+    /// Write the idealised vessel as an ASCII STL file (a sample input for --stl) and exit.
+    #[arg(long)]
+    write_stl: Option<PathBuf>,
 }
 
 fn main() {
@@ -62,7 +70,7 @@ fn main() {
 struct Sample {
     t: f64,
     q_in: f64,
-    q_out: [f64; 2],
+    q_out: Vec<f64>,
     p_apex: Option<f64>,
     fluid: usize,
 }
@@ -74,8 +82,35 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     }
     cfg.dx = args.dx.unwrap_or(cfg.dx);
     cfg.t_fill = args.t_fill.unwrap_or(cfg.t_fill);
-    let (mut sim, stats, geo) = carotid::build(&cfg)?;
-    let (womersley, q0) = carotid::inlet_profile(&cfg)?;
+    if let Some(path) = &args.write_stl {
+        let mesh = carotid::Geometry::idealised().to_mesh(0.5)?;
+        mesh.write_stl(path)?;
+        println!(
+            "carotid_bifurcation: wrote the idealised vessel, {} triangles in patches {}, to {}",
+            mesh.triangles().len(),
+            mesh.patches().join(", "),
+            path.display()
+        );
+        return Ok(true);
+    }
+    let geometry = if args.stl.is_empty() {
+        carotid::Geometry::idealised()
+    } else {
+        let mesh = sphkit::mesh::TriMesh::read_stl_files(&args.stl)?;
+        let g = carotid::Geometry::from_mesh(mesh)?;
+        println!(
+            "  vessel from {}: inlet radius {:.2} mm, outlets {}, apex probe at {:.2?}",
+            args.stl.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+            g.inlet.radius,
+            g.outlet_names.join(", "),
+            g.apex.as_slice()
+        );
+        g
+    };
+    let (mut sim, stats, geo) = carotid::build_in(&cfg, geometry)?;
+    let radius = if geo.mesh.is_some() { geo.inlet.radius } else { carotid::R_CCA };
+    let (womersley, q0) = carotid::inlet_profile_for(&cfg, radius)?;
+    let names = &geo.outlet_names;
     let walls = sim.particles().count_status(LifeStatus::Wall);
     println!(
         "carotid_bifurcation: {} particles ({walls} wall), dx = {} mm{}, inlet α = {:.2}, mean CCA flow {:.2} mL/s, dt = {:.2e} s, {:.0} steps",
@@ -93,11 +128,10 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let n_samples = (t_end / cfg.every).round() as usize;
     let bar = ProgressBar::new(n_samples as u64);
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} outputs [{elapsed_precise} / {eta}]").unwrap());
-    // Probe half a spacing upstream of the flow divider's apex.
-    let bis = (geo.apex - Vector::<3>::new(0.0, 0.0, carotid::L_CCA)).normalize();
-    let probe = geo.apex - bis * cfg.dx;
+    // Probe a spacing upstream of the flow divider's apex.
+    let probe = geo.apex + geo.apex_inward * cfg.dx;
     let mut samples: Vec<Sample> = Vec::new();
-    let (mut last_in, mut last_out) = (0.0, [0.0; 2]);
+    let (mut last_in, mut last_out) = (0.0, vec![0.0; names.len()]);
     let mut leaked = 0usize;
     let mut systole_fig = None;
     for k in 1..=n_samples {
@@ -105,7 +139,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         sim.run_until(t)?;
         let (m_in, m_out) = {
             let s = stats.lock().unwrap();
-            (s.inlets[0].total_mass, [s.outlets[0].total_mass, s.outlets[1].total_mass])
+            (s.inlets[0].total_mass, s.outlets.iter().map(|o| o.total_mass).collect::<Vec<_>>())
         };
         let to_q = |dm: f64| dm / carotid::RHO / cfg.every;
         let p = sim.particles();
@@ -118,7 +152,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         samples.push(Sample {
             t,
             q_in: to_q(m_in - last_in),
-            q_out: [to_q(m_out[0] - last_out[0]), to_q(m_out[1] - last_out[1])],
+            q_out: m_out.iter().zip(&last_out).map(|(a, b)| to_q(a - b)).collect(),
             p_apex: sim.probe_pressure(&probe),
             fluid,
         });
@@ -128,7 +162,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         }
         // Paper Fig. 20: velocity magnitude on the mid-plane at systole.
         if systole_fig.is_none() && t >= cfg.t_fill + carotid::SYSTOLE - 1e-9 {
-            systole_fig = Some(mid_plane(args, &sim, cfg.dx, t - cfg.t_fill)?);
+            systole_fig = Some(mid_plane(args, &sim, cfg.dx, geo.inlet.centre[1], t - cfg.t_fill)?);
         }
         bar.inc(1);
     }
@@ -144,16 +178,18 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let csv_path = args.out.join("carotid.csv");
     let mut csv =
         std::fs::File::create(&csv_path).map_err(|e| SphError::Output(format!("{}: {e}", csv_path.display())))?;
-    let _ = writeln!(csv, "t_s,beat_time_s,q_cca_mm3_s,q_ica_mm3_s,q_eca_mm3_s,p_bifurcation_Pa,fluid_particles");
+    let heads: Vec<String> = names.iter().map(|n| format!("q_{}_mm3_s", n.to_lowercase())).collect();
+    let _ = writeln!(csv, "t_s,beat_time_s,q_cca_mm3_s,{},p_bifurcation_Pa,fluid_particles", heads.join(","));
     for s in &samples {
         let p = s.p_apex.map_or(String::new(), |p| p.to_string());
-        let _ = writeln!(csv, "{},{},{},{},{},{p},{}", s.t, s.t - cfg.t_fill, s.q_in, s.q_out[0], s.q_out[1], s.fluid);
+        let q: Vec<String> = s.q_out.iter().map(|q| q.to_string()).collect();
+        let _ = writeln!(csv, "{},{},{},{},{p},{}", s.t, s.t - cfg.t_fill, s.q_in, q.join(","), s.fluid);
     }
     // The recorded beat.
     let beat: Vec<&Sample> = samples.iter().filter(|s| s.t > cfg.t_fill + 1e-9).collect();
-    let (v_ica, v_eca) = beat.iter().fold((0.0, 0.0), |(a, b), s| (a + s.q_out[0], b + s.q_out[1]));
-    let (v_in, v_out) = beat.iter().fold((0.0, 0.0), |(a, b), s| (a + s.q_in, b + s.q_out[0] + s.q_out[1]));
-    let share = if v_ica + v_eca > 0.0 { 100.0 * v_ica / (v_ica + v_eca) } else { f64::NAN };
+    let volumes: Vec<f64> = (0..names.len()).map(|k| beat.iter().map(|s| s.q_out[k]).sum::<f64>()).collect();
+    let v_in: f64 = beat.iter().map(|s| s.q_in).sum();
+    let v_out: f64 = volumes.iter().sum();
     let pressure: Vec<(f64, f64)> = beat.iter().filter_map(|s| s.p_apex.map(|p| (s.t - cfg.t_fill, p))).collect();
     let peak_p = pressure.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
     let fig_p = args.out.join("bifurcation_pressure.png");
@@ -171,32 +207,39 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let inflow: Vec<(f64, f64)> =
         (0..=80).map(|k| k as f64 * 0.01).map(|t| (t, womersley.flow_rate(t + cfg.t_fill) * 1e-3)).collect();
     let fig_q = args.out.join("outlet_flow.png");
+    let colours = [RGBColor(200, 40, 40), RGBColor(40, 80, 220), RGBColor(40, 160, 60), RGBColor(160, 60, 160)];
     figures::lines(
         &fig_q,
         "flow rate over the beat",
         "time in the beat [s]",
         "Q [mL/s]",
         &[("prescribed CCA inflow", inflow, RGBColor(0, 0, 0))],
-        &[
-            ("CCA births", series_of(&|s| s.q_in), RGBColor(120, 120, 120)),
-            ("ICA", series_of(&|s| s.q_out[0]), RGBColor(200, 40, 40)),
-            ("ECA", series_of(&|s| s.q_out[1]), RGBColor(40, 80, 220)),
-        ],
+        &std::iter::once(("CCA births", series_of(&|s| s.q_in), RGBColor(120, 120, 120)))
+            .chain(
+                names
+                    .iter()
+                    .enumerate()
+                    .map(|(k, n)| (n.as_str(), series_of(&|s| s.q_out[k]), colours[k % colours.len()])),
+            )
+            .collect::<Vec<_>>(),
     )?;
+    let per_outlet: Vec<String> =
+        names.iter().zip(&volumes).map(|(n, v)| format!("{n} {:.2}", v * cfg.every * 1e-3)).collect();
     println!(
-        "  over the beat: in {:.2} mL, out {:.2} mL (ICA {:.2}, ECA {:.2}); fluid particles at the end {}; leaked through the wall: {leaked}",
+        "  over the beat: in {:.2} mL, out {:.2} mL ({}); fluid particles at the end {}; leaked through the wall: {leaked}",
         v_in * cfg.every * 1e-3,
         v_out * cfg.every * 1e-3,
-        v_ica * cfg.every * 1e-3,
-        v_eca * cfg.every * 1e-3,
+        per_outlet.join(", "),
         samples.last().map_or(0, |s| s.fluid)
     );
-    let ok = leaked == 0 && v_ica > 0.0 && v_eca > 0.0 && !pressure.is_empty();
+    let ok = leaked == 0 && volumes.iter().all(|&v| v > 0.0) && !pressure.is_empty();
+    let split: Vec<String> =
+        volumes.iter().map(|v| if v_out > 0.0 { format!("{:.0}", 100.0 * v / v_out) } else { "NaN".into() }).collect();
     println!(
-        "carotid_bifurcation: particles {}, ICA:ECA split {:.0}:{:.0}, peak bifurcation pressure {:.0} Pa{}",
+        "carotid_bifurcation: particles {}, {} split {}, peak bifurcation pressure {:.0} Pa{}",
         sim.particles().n_alive(),
-        share,
-        100.0 - share,
+        names.join(":"),
+        split.join(":"),
         peak_p,
         if ok { "" } else { ": FAILED" }
     );
@@ -210,15 +253,17 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     Ok(ok)
 }
 
-/// Velocity magnitude of the particles within a spacing of the y = 0 plane.
+/// Velocity magnitude of the particles within a spacing of the plane y = `y_mid` (the plane of
+/// the idealised vessel's centrelines is y = 0).
 fn mid_plane(
     args: &Args,
     sim: &sphkit::Simulation<3, sphkit_kernels::QuinticSpline>,
     dx: f64,
+    y_mid: f64,
     beat_time: f64,
 ) -> sphkit::Result<PathBuf> {
     let p = sim.particles();
-    let slab: Vec<usize> = p.alive_indices().filter(|&i| p.pos()[i][1].abs() < dx).collect();
+    let slab: Vec<usize> = p.alive_indices().filter(|&i| (p.pos()[i][1] - y_mid).abs() < dx).collect();
     let v_max = slab
         .iter()
         .filter(|&&i| p.status()[i].is_fluid_like())

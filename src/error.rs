@@ -89,6 +89,14 @@ pub enum SphError {
         /// What went wrong.
         reason: String,
     },
+    /// An input file or text (a surface mesh, a case description) is malformed.
+    #[error("bad input {input}: {reason}")]
+    Input {
+        /// What was being read (a path, or a name).
+        input: String,
+        /// What is wrong, with the line where it helps.
+        reason: String,
+    },
     /// Writing output failed.
     #[error("output error: {0}")]
     Output(String),

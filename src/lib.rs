@@ -29,6 +29,7 @@ pub mod error;
 pub mod geometry;
 pub mod kernel;
 pub mod material;
+pub mod mesh;
 pub mod neighbour;
 pub mod output;
 pub mod particles;

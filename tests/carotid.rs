@@ -1,6 +1,7 @@
 //! The idealised carotid bifurcation (examples/cases/carotid.rs): the geometry has the
 //! dimensions of validation.md section 6, its generated wall encloses the lumen, the inlet
-//! profile peaks where it should, and blood entering the empty vessel stays inside it.
+//! profile peaks where it should, and blood entering the empty vessel stays inside it; the same
+//! vessel read back from an STL surface mesh gives the same particles.
 
 #[path = "../examples/cases/carotid.rs"]
 mod carotid;
@@ -10,7 +11,7 @@ use sphkit::{LifeStatus, Vector};
 #[test]
 fn geometry_has_the_measured_dimensions() {
     let g = carotid::Geometry::idealised();
-    let [ica, eca] = g.outlets;
+    let (ica, eca) = (g.outlets[0], g.outlets[1]);
     let angle = ica.normal.dot(&eca.normal).acos().to_degrees();
     assert!((angle - 45.0).abs() < 1e-9, "bifurcation angle {angle}°");
     assert!((2.0 * ica.radius - 4.90).abs() < 1e-9 && (2.0 * eca.radius - 4.32).abs() < 1e-9);
@@ -79,4 +80,90 @@ fn wall_encloses_the_lumen_and_blood_stays_inside() {
     println!("after 0.06 s: {born} births, {fluid} adults, {leaked} outside the lumen");
     assert!(born > 100 && fluid > 100, "no blood entered: {born} births");
     assert_eq!(leaked, 0, "{leaked} particles left the lumen through the wall");
+}
+
+/// Particles per life status.
+fn census(sim: &sphkit::Simulation<3, sphkit_kernels::QuinticSpline>) -> Vec<(LifeStatus, usize)> {
+    [LifeStatus::Wall, LifeStatus::Mother, LifeStatus::NewBorn, LifeStatus::Killer]
+        .into_iter()
+        .map(|s| (s, sim.particles().count_status(s)))
+        .collect()
+}
+
+#[test]
+fn stl_round_trip_gives_the_same_vessel() {
+    let ideal = carotid::Geometry::idealised();
+    // Through a file, as a user's mesh would come.
+    let dir = std::env::temp_dir().join(format!("sphkit-carotid-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("carotid.stl");
+    ideal.to_mesh(0.5).unwrap().write_stl(&path).unwrap();
+    let mesh = sphkit::mesh::TriMesh::read_stl(&path).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(mesh.patches(), ["wall", "inlet", "outlet_ICA", "outlet_ECA"]);
+    let g = carotid::Geometry::from_mesh(mesh).unwrap();
+    assert_eq!(g.outlet_names, ["ICA", "ECA"]);
+    // Caps: centre, outward normal and radius of each opening.
+    for (a, b) in std::iter::once((&g.inlet, &ideal.inlet)).chain(g.outlets.iter().zip(&ideal.outlets)) {
+        assert!((a.centre - b.centre).norm() < 0.05, "cap centre {:?} vs {:?}", a.centre, b.centre);
+        assert!(a.normal.dot(&b.normal) > 0.9998, "cap normal {:?} vs {:?}", a.normal, b.normal);
+        assert!((a.radius - b.radius).abs() < 0.02 * b.radius, "cap radius {} vs {}", a.radius, b.radius);
+    }
+    assert!((g.apex - ideal.apex).norm() < 0.5, "apex {:?} vs {:?}", g.apex, ideal.apex);
+    // The wall: signed distances agree near it, between the caps.
+    let mut worst = 0.0f64;
+    let mut samples = 0;
+    for k in 0..4000 {
+        let f = k as f64;
+        let x = Vector::<3>::new(9.0 * (0.37 * f).sin(), 4.5 * (0.73 * f).cos(), 25.0 + 24.0 * (0.11 * f).sin());
+        let d = ideal.signed_distance(&x);
+        let past_cap =
+            std::iter::once(&ideal.inlet).chain(&ideal.outlets).any(|o| (x - o.centre).dot(&o.normal) > -1.0);
+        if d.abs() < 3.0 && !past_cap {
+            worst = worst.max((g.signed_distance(&x) - d).abs());
+            samples += 1;
+        }
+    }
+    assert!(samples > 500 && worst < 0.1, "mesh and tubes differ by {worst} mm ({samples} samples)");
+    // The particles built from either: the same census within a few per cent.
+    let mut cfg = carotid::Config::new();
+    let (sim_ideal, _, _) = carotid::build(&cfg).unwrap();
+    cfg.origin = Some(carotid::lattice_origin(&cfg, &ideal));
+    let (mut sim, stats, g) = carotid::build_in(&cfg, g).unwrap();
+    let (a, b) = (census(&sim), census(&sim_ideal));
+    println!("mesh {a:?}\nideal {b:?}");
+    for ((s, n), (_, m)) in a.iter().zip(&b) {
+        assert!((*n as f64 - *m as f64).abs() <= 0.03 * *m as f64 + 2.0, "{s:?}: {n} from the mesh, {m} idealised");
+    }
+    sim.run_until(0.02).unwrap();
+    let p = sim.particles();
+    let leaked = p
+        .alive_indices()
+        .filter(|&i| p.status()[i] == LifeStatus::Adult && g.signed_distance(&p.pos()[i]) > cfg.dx)
+        .count();
+    let born = stats.lock().unwrap().inlets[0].total_count;
+    assert!(born > 20 && leaked == 0, "{born} births, {leaked} outside the lumen");
+}
+
+#[test]
+fn mesh_with_unknown_or_missing_patches_is_refused() {
+    let mesh = carotid::Geometry::idealised().to_mesh(1.0).unwrap();
+    let rename = |from: &str, to: &str| {
+        let patches = mesh
+            .patches()
+            .iter()
+            .enumerate()
+            .map(|(k, n)| {
+                let tris = (0..mesh.triangles().len())
+                    .filter(|&t| mesh.patch_of(t) == k)
+                    .map(|t| mesh.triangles()[t])
+                    .collect();
+                (if n == from { to.to_string() } else { n.clone() }, tris)
+            })
+            .collect();
+        carotid::Geometry::from_mesh(sphkit::mesh::TriMesh::new(patches).unwrap())
+    };
+    assert!(matches!(rename("outlet_ECA", "ECA"), Err(sphkit::SphError::UnknownName { .. })));
+    assert!(matches!(rename("inlet", "outlet_CCA"), Err(sphkit::SphError::IncompatibleBoundary { .. })));
+    assert!(rename("outlet_ECA", "outlet_external").is_ok());
 }

@@ -10,7 +10,10 @@
 #![allow(dead_code)]
 
 use sphkit::geometry::lattice;
-use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};
+use sphkit::mesh::{TriMesh, Triangle};
+use sphkit::{
+    LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, SphError, Vector,
+};
 use sphkit_boundaries::profiles::{VelocityFn, Womersley, WomersleyGeometry};
 use sphkit_boundaries::{Inlet, Lifecycle, LifecycleStats, Outlet};
 use sphkit_kernels::QuinticSpline;
@@ -77,18 +80,26 @@ pub struct Opening {
     pub radius: f64,
 }
 
-/// The idealised geometry.
+/// The vessel: the idealised one built from tube segments, or a surface mesh.
 #[derive(Debug, Clone)]
 pub struct Geometry {
-    /// Tube segments (CCA, then ICA, then ECA).
+    /// Tube segments (CCA, then ICA, then ECA); empty for a mesh.
     pub segments: Vec<Segment>,
-    /// The inlet cap (normal −z).
+    /// The surface mesh, when the vessel comes from an STL file.
+    pub mesh: Option<Arc<TriMesh>>,
+    /// The inlet cap (the CCA's; normal out of the vessel).
     pub inlet: Opening,
-    /// Outlet caps: ICA, ECA.
-    pub outlets: [Opening; 2],
-    /// Apex of the flow divider, where the ICA and ECA walls meet (probe of the bifurcation
+    /// Outlet caps (ICA, then ECA for the idealised vessel).
+    pub outlets: Vec<Opening>,
+    /// Outlet names (from the mesh's patch names).
+    pub outlet_names: Vec<String>,
+    /// Apex of the flow divider, where the branches' walls meet (probe of the bifurcation
     /// pressure, paper Fig. 25).
     pub apex: Vector<3>,
+    /// Unit vector from the apex into the lumen.
+    pub apex_inward: Vector<3>,
+    /// Per mesh patch: whether it is wall.
+    mesh_walls: Vec<bool>,
 }
 
 /// Unit vector at `deg` degrees from +z towards +x (in the x–z plane).
@@ -96,6 +107,9 @@ fn tilt(deg: f64) -> Vector<3> {
     let a = deg.to_radians();
     Vector::<3>::new(a.sin(), 0.0, a.cos())
 }
+
+/// Beyond this distance from the wall a mesh's [`Geometry::signed_distance`] saturates.
+const MESH_REACH: f64 = 8.0;
 
 impl Geometry {
     /// Dimensions of validation.md section 6 (age ≤ 40): CCA 6.82 mm; ICA 7.14 mm at its
@@ -114,11 +128,20 @@ impl Geometry {
             Segment { a: b, b: b + de * 26.0, ra: 2.16, rb: 2.16 },
         ];
         let inlet = Opening { centre: Vector::<3>::zeros(), normal: -Vector::<3>::z(), radius: R_CCA };
-        let outlets = [
+        let outlets = vec![
             Opening { centre: b + di * 30.0, normal: di, radius: 2.45 },
             Opening { centre: b + de * 26.0, normal: de, radius: 2.16 },
         ];
-        let mut g = Self { segments, inlet, outlets, apex: b };
+        let mut g = Self {
+            segments,
+            mesh: None,
+            inlet,
+            outlets,
+            outlet_names: vec!["ICA".into(), "ECA".into()],
+            apex: b,
+            apex_inward: -Vector::<3>::z(),
+            mesh_walls: Vec::new(),
+        };
         // March along the bisector of the branches from the bifurcation until the lumen ends.
         let bis = (di + de).normalize();
         let mut s = 0.0;
@@ -126,11 +149,159 @@ impl Geometry {
             s += 0.05;
         }
         g.apex = b + bis * s;
+        g.apex_inward = -bis;
         g
     }
 
-    /// Signed distance from the lumen's surface (negative inside), ignoring the caps.
+    /// A vessel from a closed surface mesh whose patches are named `wall…` (the vessel wall,
+    /// one patch or several), `inlet…` (exactly one flat cap) and `outlet…` (one or more flat
+    /// caps; the rest of the name, e.g. `outlet_ICA`, names the outlet). Any other patch name
+    /// is an error. The apex probe is found by marching from the outlets' mean centre towards
+    /// the inlet until the lumen begins: the crotch of a bifurcation.
+    pub fn from_mesh(mesh: TriMesh) -> Result<Self> {
+        let mut inlets = Vec::new();
+        let mut outlets = Vec::new();
+        let mut outlet_names = Vec::new();
+        for (k, name) in mesh.patches().iter().enumerate() {
+            let lower = name.to_lowercase();
+            if lower.starts_with("wall") {
+                continue;
+            }
+            let disc = if lower.starts_with("inlet") || lower.starts_with("outlet") {
+                mesh.disc(k)?
+            } else {
+                return Err(SphError::UnknownName {
+                    kind: "surface patch".into(),
+                    name: name.clone(),
+                    known: "wall…, inlet…, outlet…".into(),
+                });
+            };
+            let opening = Opening { centre: disc.centre, normal: disc.normal, radius: disc.radius };
+            if lower.starts_with("inlet") {
+                inlets.push(opening);
+            } else {
+                outlets.push(opening);
+                let label = name["outlet".len()..].trim_matches(|c: char| c == '_' || c == '-' || c.is_whitespace());
+                outlet_names.push(if label.is_empty() { name.clone() } else { label.to_string() });
+            }
+        }
+        if inlets.len() != 1 {
+            return Err(SphError::IncompatibleBoundary {
+                boundary: "carotid mesh".into(),
+                reason: format!("the mesh needs exactly one `inlet…` patch, it has {}", inlets.len()),
+            });
+        }
+        if outlets.is_empty() {
+            return Err(SphError::Empty("`outlet…` patches of the surface mesh".into()));
+        }
+        if !mesh.patches().iter().any(|n| n.to_lowercase().starts_with("wall")) {
+            return Err(SphError::Empty("`wall…` patches of the surface mesh".into()));
+        }
+        let inlet = inlets[0];
+        let mesh_walls = mesh.patches().iter().map(|n| n.to_lowercase().starts_with("wall")).collect();
+        let mut g = Self {
+            mesh_walls,
+            segments: Vec::new(),
+            mesh: Some(Arc::new(mesh)),
+            inlet,
+            outlets,
+            outlet_names,
+            apex: inlet.centre,
+            apex_inward: -inlet.normal,
+        };
+        let target = g.outlets.iter().map(|o| o.centre).sum::<Vector<3>>() / g.outlets.len() as f64;
+        let dir = (inlet.centre - target).normalize();
+        let length = (inlet.centre - target).norm();
+        let mut s = 0.0;
+        while s < length && g.signed_distance(&(target + dir * s)) >= 0.0 {
+            s += 0.05;
+        }
+        g.apex = target + dir * s;
+        g.apex_inward = dir;
+        Ok(g)
+    }
+
+    /// The idealised vessel as a closed surface mesh (marching tetrahedra at `spacing`) with
+    /// patches `wall`, `inlet`, `outlet_ICA` and `outlet_ECA`: a sample input for
+    /// [`Geometry::from_mesh`], written by the example's `--write-stl`.
+    pub fn to_mesh(&self, spacing: f64) -> Result<TriMesh> {
+        let caps: Vec<Opening> = std::iter::once(self.inlet).chain(self.outlets.iter().copied()).collect();
+        let margin = 2.0 * spacing;
+        // Closed vessel: the tubes cut flat at each cap (the cut acts only near the cap, so that
+        // its plane does not slice the other branch).
+        let closed = |x: &Vector<3>| {
+            caps.iter().fold(self.signed_distance(x), |f, o| {
+                let along = (x - o.centre).dot(&o.normal);
+                let radial = ((x - o.centre) - o.normal * along).norm();
+                if radial < o.radius + margin && along > -margin {
+                    f.max(along)
+                } else {
+                    f
+                }
+            })
+        };
+        let (lo, hi) = self.bounds(margin);
+        let tris = sphkit::mesh::triangulate_implicit(closed, lo, hi, spacing);
+        let mut patches: Vec<(String, Vec<Triangle>)> = vec![("wall".into(), Vec::new()), ("inlet".into(), Vec::new())];
+        patches.extend(self.outlet_names.iter().map(|n| (format!("outlet_{n}"), Vec::new())));
+        for t in tris {
+            // A triangle lies on a cap when all its corners lie in the cap's plane.
+            let on = caps.iter().position(|o| {
+                t.iter().all(|v| {
+                    let along = (v - o.centre).dot(&o.normal);
+                    along.abs() < 1e-9 * (1.0 + o.radius)
+                        && ((v - o.centre) - o.normal * along).norm() < o.radius + margin
+                })
+            });
+            patches[on.map_or(0, |k| k + 1)].1.push(t);
+        }
+        // Marching tetrahedra bevel the sharp rim where a cap meets the wall: the cap ends about
+        // a spacing short of the rim. Push the wall's corners that lie in a cap's plane (the
+        // cap's boundary among them; shared corners are bit-identical) out onto the rim, which
+        // squares the bevel back onto the tube.
+        let key = |v: &Vector<3>| [v[0].to_bits(), v[1].to_bits(), v[2].to_bits()];
+        let mut moved = std::collections::HashMap::new();
+        for v in patches[0].1.iter().flatten() {
+            for o in &caps {
+                let along = (v - o.centre).dot(&o.normal);
+                let r = (v - o.centre) - o.normal * along;
+                if along.abs() < 1e-9 * (1.0 + o.radius) && r.norm() > 0.0 && r.norm() < o.radius + margin {
+                    moved.insert(key(v), o.centre + r * (o.radius / r.norm()));
+                }
+            }
+        }
+        for (_, tris) in patches.iter_mut() {
+            for v in tris.iter_mut().flatten() {
+                if let Some(to) = moved.get(&key(v)) {
+                    *v = *to;
+                }
+            }
+        }
+        TriMesh::new(patches)
+    }
+
+    /// Bounding box of the vessel, widened by `margin`.
+    pub fn bounds(&self, margin: f64) -> (Vector<3>, Vector<3>) {
+        if let Some(m) = &self.mesh {
+            let (lo, hi) = m.bounds();
+            return (lo.add_scalar(-margin), hi.add_scalar(margin));
+        }
+        self.segments.iter().fold(
+            (Vector::<3>::repeat(f64::INFINITY), Vector::<3>::repeat(f64::NEG_INFINITY)),
+            |(lo, hi), s| {
+                let r = s.ra.max(s.rb) + margin;
+                (lo.inf(&s.a.inf(&s.b)).add_scalar(-r), hi.sup(&s.a.sup(&s.b)).add_scalar(r))
+            },
+        )
+    }
+
+    /// Signed distance from the lumen's wall (negative inside), ignoring the caps. For a mesh
+    /// the distance saturates at 8 mm, and only the wall patches count.
     pub fn signed_distance(&self, x: &Vector<3>) -> f64 {
+        if let Some(m) = &self.mesh {
+            let d = m.nearest(x, MESH_REACH, |p| self.mesh_walls[p]).map_or(MESH_REACH, |(d, _)| d);
+            return if m.contains(x) { -d } else { d };
+        }
         self.segments.iter().map(|s| s.signed_distance(x)).fold(f64::INFINITY, f64::min)
     }
 
@@ -152,6 +323,9 @@ pub struct Config {
     pub t_fill: f64,
     /// Output interval (s).
     pub every: f64,
+    /// A point of the particle lattice (default: the corner of the vessel's bounds). Two
+    /// vessels built on the same lattice differ only where their shapes do.
+    pub origin: Option<Vector<3>>,
 }
 
 impl Config {
@@ -159,7 +333,7 @@ impl Config {
     /// beat runs in minutes), 0.6 s to fill the empty vessel (at dx = 1 mm it takes about
     /// 0.5 s before both outlets deliver), output every 0.02 s.
     pub fn new() -> Self {
-        Self { dx: 1.25, t_fill: 0.6, every: 0.02 }
+        Self { dx: 1.25, t_fill: 0.6, every: 0.02, origin: None }
     }
 }
 
@@ -173,13 +347,18 @@ impl Default for Config {
 /// systole))` with beat time `τ = t − t_fill`, scaled so that the centreline velocity peaks at
 /// 327 mm/s.
 pub fn inlet_profile(cfg: &Config) -> Result<(Womersley, f64)> {
+    inlet_profile_for(cfg, R_CCA)
+}
+
+/// [`inlet_profile`] for an inlet of radius `radius` (a vessel from a mesh).
+pub fn inlet_profile_for(cfg: &Config, radius: f64) -> Result<(Womersley, f64)> {
     let omega = 2.0 * PI / BEAT;
     // The profile's shape is set by α: ν_profile = ω R² / α².
-    let nu_p = omega * R_CCA * R_CCA / (ALPHA * ALPHA);
+    let nu_p = omega * radius * radius / (ALPHA * ALPHA);
     let shift = omega * (cfg.t_fill + SYSTOLE);
     let make = |q0: f64| {
         let q1 = sphkit::nalgebra::Complex::from_polar(PULSE * q0, -shift);
-        Womersley::from_flow_rate(WomersleyGeometry::Pipe { radius: R_CCA }, nu_p, omega, q0, vec![q1])
+        Womersley::from_flow_rate(WomersleyGeometry::Pipe { radius }, nu_p, omega, q0, vec![q1])
     };
     let unit = make(1.0)?;
     let times: Vec<f64> = (0..200).map(|k| k as f64 * BEAT / 200.0).collect();
@@ -187,7 +366,7 @@ pub fn inlet_profile(cfg: &Config) -> Result<(Womersley, f64)> {
     // The lifecycle inlet only lets fluid in: refuse a pulse whose profile reverses anywhere.
     let lowest = times
         .iter()
-        .flat_map(|&t| (0..20).map(move |k| (k as f64 / 20.0 * R_CCA, t)))
+        .flat_map(|&t| (0..20).map(move |k| (k as f64 / 20.0 * radius, t)))
         .map(|(s, t)| unit.velocity(s, t))
         .fold(f64::INFINITY, f64::min);
     if lowest < 0.0 {
@@ -206,38 +385,68 @@ pub const ICA: u32 = 1;
 /// Outlet group of the ECA.
 pub const ECA: u32 = 2;
 
-/// Builds the empty vessel; returns the simulation, the lifecycle counters and the geometry.
+/// Builds the empty idealised vessel; returns the simulation, the lifecycle counters and the
+/// geometry.
 pub fn build(cfg: &Config) -> Result<(Simulation<3, QuinticSpline>, Arc<Mutex<LifecycleStats>>, Geometry)> {
-    let g = Geometry::idealised();
+    build_in(cfg, Geometry::idealised())
+}
+
+/// Corner of the particle lattice: [`Config::origin`] moved back by whole spacings to cover the
+/// vessel, or else the corner of the vessel's bounds.
+pub fn lattice_origin(cfg: &Config, g: &Geometry) -> Vector<3> {
+    let ext = LAYERS * cfg.dx;
+    let (mut lo, _) = g.bounds(ext + cfg.dx);
+    if g.mesh.is_none() {
+        // The CCA tube runs on behind the inlet only to make the wall there; the lattice starts
+        // just behind the mothers.
+        lo[2] = -ext - cfg.dx;
+    }
+    match cfg.origin {
+        Some(o) => o.zip_map(&lo, |o, l| o - ((o - l) / cfg.dx).ceil() * cfg.dx),
+        None => lo,
+    }
+}
+
+/// Two unit vectors spanning the plane normal to `n`.
+fn plane_axes(n: &Vector<3>) -> (Vector<3>, Vector<3>) {
+    // Cross with the axis least aligned with n, so that the product never vanishes.
+    let k = (0..3).min_by(|&a, &b| n[a].abs().total_cmp(&n[b].abs())).unwrap_or(0);
+    let e1 = n.cross(&Vector::<3>::ith(k, 1.0)).normalize();
+    (e1, n.cross(&e1))
+}
+
+/// Builds the empty vessel `g` (idealised or from a mesh): wall particles in the layers
+/// outside the lumen, mothers behind the inlet cap with walls around them, new-borns in the
+/// lumen's first layer at the inlet, killers on each outlet cap; outlet `k` has group `k + 1`.
+pub fn build_in(
+    cfg: &Config,
+    g: Geometry,
+) -> Result<(Simulation<3, QuinticSpline>, Arc<Mutex<LifecycleStats>>, Geometry)> {
     let dx = cfg.dx;
+    sphkit::error::check_positive("dx", dx)?;
     let (h, m) = (dx, RHO * dx.powi(3));
     let ext = LAYERS * dx;
-    let (womersley, _) = inlet_profile(cfg)?;
-    let velocity: VelocityFn<3> = womersley.into_velocity_fn(Vector::<3>::zeros(), Vector::<3>::z())?;
+    let radius = if g.mesh.is_some() { g.inlet.radius } else { R_CCA };
+    let (womersley, _) = inlet_profile_for(cfg, radius)?;
+    let velocity: VelocityFn<3> = womersley.into_velocity_fn(g.inlet.centre, -g.inlet.normal)?;
     let h_m = Lifecycle::<3>::mother_h_for_spacing(dx, dx, 3.0);
-    let (lo, hi) = g.segments.iter().fold(
-        (Vector::<3>::repeat(f64::INFINITY), Vector::<3>::repeat(f64::NEG_INFINITY)),
-        |(lo, hi), s| {
-            let r = s.ra.max(s.rb) + ext + dx;
-            (lo.inf(&s.a.inf(&s.b)).add_scalar(-r), hi.sup(&s.a.sup(&s.b)).add_scalar(r))
-        },
-    );
-    let lo = Vector::<3>::new(lo[0], lo[1], -ext - dx);
+    let (_, hi) = g.bounds(ext + dx);
+    let lo = lattice_origin(cfg, &g);
     let mut inits = Vec::new();
     for x in lattice(lo, hi, dx) {
-        let sd = g.signed_distance(&x);
-        if x[2] < 0.0 {
+        if let Some(along) = Geometry::beyond(&g.inlet, &x, ext) {
             // Behind the inlet cap: mothers in the lumen, walls around them, nothing further.
-            if x[2] > -ext {
-                let r = (x[0] * x[0] + x[1] * x[1]).sqrt();
-                if r < R_CCA {
+            if along < ext {
+                let radial = ((x - g.inlet.centre) - g.inlet.normal * along).norm();
+                if radial < g.inlet.radius {
                     inits.push(ParticleInit::new(x, m, RHO, h_m).with_status(LifeStatus::Mother).with_group(0));
-                } else if r < R_CCA + ext {
+                } else {
                     inits.push(ParticleInit::new(x, m, RHO, h).with_status(LifeStatus::Wall));
                 }
             }
             continue;
         }
+        let sd = g.signed_distance(&x);
         if let Some(along) = g.outlets.iter().find_map(|o| Geometry::beyond(o, &x, ext)) {
             // Past an outlet cap: the wall goes on for its layers, the lumen stays empty.
             if along < ext && (0.0..ext).contains(&sd) {
@@ -246,7 +455,7 @@ pub fn build(cfg: &Config) -> Result<(Simulation<3, QuinticSpline>, Arc<Mutex<Li
             continue;
         }
         if sd < 0.0 {
-            if x[2] < dx {
+            if (x - g.inlet.centre).dot(&g.inlet.normal) > -dx {
                 inits.push(
                     ParticleInit::new(x, m, RHO, h)
                         .with_status(LifeStatus::NewBorn)
@@ -262,9 +471,8 @@ pub fn build(cfg: &Config) -> Result<(Simulation<3, QuinticSpline>, Arc<Mutex<Li
     // inside the wall, so that no fluid slips between the outermost lanes and the wall.
     let h_k = 0.3 * dx;
     for (k, o) in g.outlets.iter().enumerate() {
-        let group = if k == 0 { ICA } else { ECA };
-        let e1 = o.normal.cross(&Vector::<3>::y()).normalize();
-        let e2 = o.normal.cross(&e1);
+        let group = k as u32 + 1;
+        let (e1, e2) = plane_axes(&o.normal);
         let n = (o.radius / dx).ceil() as i64;
         for a in -n..=n {
             for b in -n..=n {
@@ -283,10 +491,10 @@ pub fn build(cfg: &Config) -> Result<(Simulation<3, QuinticSpline>, Arc<Mutex<Li
             inits.push(ParticleInit::new(x, m, RHO, h_k).with_status(LifeStatus::Killer).with_group(group));
         }
     }
-    let lc = Lifecycle::new()
-        .inlet(0, Inlet::new("CCA", velocity, RHO))
-        .outlet(ICA, Outlet::new("ICA"))
-        .outlet(ECA, Outlet::new("ECA"));
+    let mut lc = Lifecycle::new().inlet(0, Inlet::new("CCA", velocity, RHO));
+    for (k, name) in g.outlet_names.iter().enumerate() {
+        lc = lc.outlet(k as u32 + 1, Outlet::new(name));
+    }
     let stats = lc.stats();
     let params = SolverParams {
         wall_repulsion: Some(sphkit::WallRepulsion { strength: PEAK * PEAK, cutoff: 1.0 }),
