@@ -1,8 +1,9 @@
 //! Pulsatile (Womersley) flow through a 2D channel driven by the lifecycle inlet with the
 //! analytic profile, at α = 4.7 (the paper's carotid value) and α = 1 (validation.md section 2).
-//! After a start-up cycle, the profile at ωt = 0 and π/2 and the centreline velocity over the
-//! last cycle are compared with the analytic solution; exits non-zero if any profile error
-//! exceeds 5 % of the peak centreline velocity.
+//! After four start-up cycles, the profile at ωt = 0 and π/2 and the centreline velocity over
+//! the fifth are compared with the analytic solution; exits non-zero if any profile error
+//! exceeds 5 % of the peak centreline velocity. A background pressure, also held at the outlet,
+//! keeps the pressure positive while the flow decelerates (see `cases/womersley.rs`).
 //!
 //! ```text
 //! cargo run --release --example womersley [-- --alpha 4.7 --n-across 20]
@@ -33,11 +34,13 @@ struct Args {
     /// Particles across the channel.
     #[arg(long, default_value_t = 20)]
     n_across: usize,
-    /// Finer run (40 across, four cycles).
+    /// Finer run (40 across, six cycles).
     #[arg(long)]
     full: bool,
-    /// Cycles to run (the last is measured; the start-up transient decays over the first two).
-    #[arg(long, default_value_t = 3)]
+    /// Cycles to run; the last is measured. The start-up transient (the pressure field building
+    /// up in a channel that starts with the velocity but not the pressure) takes about four:
+    /// at α = 1 the error is 4.8 % of the peak after three cycles, 1.7 % after five.
+    #[arg(long, default_value_t = 5)]
     cycles: usize,
     /// Folder for figures and CSV.
     #[arg(long, default_value = "out/womersley")]
@@ -57,7 +60,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         let cfg = womersley::Config {
             n_across: if args.full { 40 } else { args.n_across },
             alpha,
-            cycles: if args.full { 4 } else { args.cycles.max(2) },
+            cycles: if args.full { 6 } else { args.cycles.max(2) },
         };
         println!(
             "womersley: alpha {alpha}, {} across, period {} , Q = {} + {} cos ωt, {} cycles",

@@ -133,12 +133,15 @@ pub struct Flow {
     pub nu: f64,
     /// Sound speed.
     pub c0: f64,
+    /// Background pressure, also prescribed at the outlet: it keeps the absolute pressure
+    /// positive where the flow decelerates (a negative pressure opens voids at the inlet).
+    pub background: f64,
 }
 
 impl Flow {
     /// The steady Poiseuille flow of this module's constants.
     pub fn steady(cfg: &Config) -> Self {
-        Self { velocity: inlet_velocity(cfg), nu: NU, c0: C0 }
+        Self { velocity: inlet_velocity(cfg), nu: NU, c0: C0, background: 0.0 }
     }
 }
 
@@ -230,7 +233,7 @@ pub fn build_with(cfg: &Config, strategy: Strategy, flow: &Flow) -> Result<(Simu
                 }
                 let lc = Lifecycle::new()
                     .inlet(0, Inlet::new("inlet", velocity.clone(), rho0))
-                    .outlet(1, Outlet::new("outlet").with_pressure(0.0));
+                    .outlet(1, Outlet::new("outlet").with_pressure(flow.background));
                 stats = Stats::Lifecycle(lc.stats());
                 builder_boundary = Some(Box::new(lc));
             } else {
@@ -243,7 +246,7 @@ pub fn build_with(cfg: &Config, strategy: Strategy, flow: &Flow) -> Result<(Simu
         }
     }
     let mut builder = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
-        .material(NewtonianFluid::new(rho0, flow.c0, rho0 * flow.nu)?)
+        .material(NewtonianFluid::new(rho0, flow.c0, rho0 * flow.nu)?.with_background_pressure(flow.background)?)
         .params(params);
     if let Some(b) = builder_boundary {
         builder = builder.boxed_boundary(b);

@@ -104,7 +104,13 @@ pub fn run(cfg: &Config, mut on_progress: impl FnMut(f64)) -> Result<Outcome> {
     // The viscous pressure drop along the channel, 12 ν (Q0/W) L / W², kept below 1 % of ρc²
     // so that the fluid is not compressed along it (this sets c0 at low α).
     let drop = 12.0 * nu * (Q0 / W) * ch.length / (W * W);
-    let flow = Flow { velocity, nu, c0: C0.max((100.0 * drop).sqrt()) };
+    // The pressure that decelerates the column, ρ ω L Q1/W, added to the viscous drop, swings
+    // the inlet below the outlet for part of the cycle. A background pressure twice their sum,
+    // also prescribed at the outlet, keeps the pressure positive: with a negative pressure
+    // voids open behind the inlet and the middle of the channel lags the inlet flow (a 14 %
+    // profile error at α = 4.7 before this).
+    let swing = omega * ch.length * Q1 / W + drop;
+    let flow = Flow { velocity, nu, c0: C0.max((100.0 * drop).sqrt()), background: 2.0 * swing };
     let (mut sim, _) = channel::build_with(&ch, Strategy::Lifecycle, &flow)?;
     let start = (cfg.cycles - 1) as f64 * PERIOD;
     let mut profiles = Vec::new();
