@@ -6,9 +6,12 @@
 //! systole, and leaves through killers at both outlets. The vessel fills for `--t-fill` seconds,
 //! then one heartbeat of 0.8 s is recorded every 0.02 s: velocity magnitude on the mid-plane at
 //! systole (paper Fig. 20), pressure at the bifurcation apex over the beat (Fig. 25), flow rate
-//! through each outlet and the ICA:ECA split. Walls are rigid (three layers of dummy
-//! particles); pressures are relative to the outlets'. Exits non-zero if fluid leaks through
-//! the wall or an outlet carries no flow.
+//! through each outlet, the ICA:ECA split, and the blood pressure beside five wall probes
+//! (apex, CCA, bulb, ICA, ECA). Walls are rigid, three layers of dummy particles, by default;
+//! `--wall-layers 1 --elastic-wall` gives the paper's wall: one layer of fixed particles of the
+//! wall material with a free particle at each probe (about 30 min: the wall's P-wave speed cuts
+//! the time step 16-fold). Pressures are relative to the outlets'. `--stl` takes the vessel from
+//! a surface mesh. Exits non-zero if fluid leaks through the wall or an outlet carries no flow.
 //!
 //! ```text
 //! cargo run --release --example carotid_bifurcation [-- --full --vtk --out out/carotid]
@@ -28,7 +31,7 @@ use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::style::RGBColor;
 use sphkit::output::VtkSeries;
-use sphkit::{LifeStatus, SphError};
+use sphkit::{LifeStatus, SphError, Vector};
 
 #[derive(Parser, Debug)]
 #[command(about = "Idealised carotid bifurcation with a pulsatile Womersley inlet")]
@@ -51,6 +54,15 @@ struct Args {
     /// Write a VTK frame every 0.02 s.
     #[arg(long)]
     vtk: bool,
+    /// Layers of wall particles: 3 (default) fill the kernel's support; 1 is the paper's single
+    /// fixed layer, held by the repulsive wall force alone.
+    #[arg(long, default_value_t = 3)]
+    wall_layers: usize,
+    /// The paper's wall: fixed particles of the wall material (E = 3.61e5 Pa, ν = 0.49) with a
+    /// free particle at each wall probe. The wall's P-wave speed (75 m/s) makes the time step
+    /// about 17 times smaller than with rigid walls.
+    #[arg(long)]
+    elastic_wall: bool,
     /// Take the vessel from STL instead: one ASCII file with `solid` blocks named `wall…`,
     /// `inlet…` and `outlet…` (e.g. `outlet_ICA`), or several files, one patch each, named by
     /// their file stems. Repeat the flag for several files.
@@ -66,6 +78,10 @@ fn main() {
     cli::finish("carotid_bifurcation", run(&args));
 }
 
+/// One wall probe at one output: blood pressure beside it, and (elastic wall) the free probe
+/// particle's displacement (mm) and von Mises stress (Pa).
+type ProbeSample = (Option<f64>, Option<(f64, f64)>);
+
 /// One output sample.
 struct Sample {
     t: f64,
@@ -73,6 +89,8 @@ struct Sample {
     q_out: Vec<f64>,
     p_apex: Option<f64>,
     fluid: usize,
+    /// Per wall probe.
+    probes: Vec<ProbeSample>,
 }
 
 fn run(args: &Args) -> sphkit::Result<bool> {
@@ -82,6 +100,11 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     }
     cfg.dx = args.dx.unwrap_or(cfg.dx);
     cfg.t_fill = args.t_fill.unwrap_or(cfg.t_fill);
+    if args.wall_layers == 0 {
+        return Err(SphError::param("wall-layers", 0.0, "the vessel needs at least one layer of wall particles"));
+    }
+    cfg.wall_layers = args.wall_layers;
+    cfg.elastic_wall = args.elastic_wall;
     if let Some(path) = &args.write_stl {
         let mesh = carotid::Geometry::idealised().to_mesh(0.5)?;
         mesh.write_stl(path)?;
@@ -111,7 +134,10 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let radius = if geo.mesh.is_some() { geo.inlet.radius } else { carotid::R_CCA };
     let (womersley, q0) = carotid::inlet_profile_for(&cfg, radius)?;
     let names = &geo.outlet_names;
-    let walls = sim.particles().count_status(LifeStatus::Wall);
+    let walls = {
+        let p = sim.particles();
+        p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Wall || p.material()[i] == 1).count()
+    };
     println!(
         "carotid_bifurcation: {} particles ({walls} wall), dx = {} mm{}, inlet α = {:.2}, mean CCA flow {:.2} mL/s, dt = {:.2e} s, {:.0} steps",
         sim.particles().len(),
@@ -130,6 +156,32 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} outputs [{elapsed_precise} / {eta}]").unwrap());
     // Probe a spacing upstream of the flow divider's apex.
     let probe = geo.apex + geo.apex_inward * cfg.dx;
+    // Blood pressure a spacing inside the lumen from each wall probe, along −∇(signed distance).
+    let probe_points: Vec<Vector<3>> = geo
+        .wall_probes
+        .iter()
+        .map(|(name, x)| {
+            let inward = if name == "apex" {
+                geo.apex_inward
+            } else {
+                let e = 0.05 * cfg.dx;
+                -Vector::<3>::from_fn(|k, _| {
+                    let d = Vector::<3>::ith(k, e);
+                    geo.signed_distance(&(x + d)) - geo.signed_distance(&(x - d))
+                })
+                .normalize()
+            };
+            x + inward * cfg.dx
+        })
+        .collect();
+    let probe_slots: Vec<Option<usize>> = {
+        let p = sim.particles();
+        (0..geo.wall_probes.len())
+            .map(|k| {
+                p.alive_indices().find(|&i| p.group()[i] == carotid::PROBE_GROUP + k as u32 && p.material()[i] == 1)
+            })
+            .collect()
+    };
     let mut samples: Vec<Sample> = Vec::new();
     let (mut last_in, mut last_out) = (0.0, vec![0.0; names.len()]);
     let mut leaked = 0usize;
@@ -155,6 +207,14 @@ fn run(args: &Args) -> sphkit::Result<bool> {
             q_out: m_out.iter().zip(&last_out).map(|(a, b)| to_q(a - b)).collect(),
             p_apex: sim.probe_pressure(&probe),
             fluid,
+            probes: probe_points
+                .iter()
+                .zip(&probe_slots)
+                .map(|(x, slot)| {
+                    let solid = slot.map(|i| ((p.pos()[i] - p.init_pos()[i]).norm(), von_mises(&p.stress()[i])));
+                    (sim.probe_pressure(x), solid)
+                })
+                .collect(),
         });
         (last_in, last_out) = (m_in, m_out);
         if let Some(s) = series.as_mut() {
@@ -207,7 +267,13 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let inflow: Vec<(f64, f64)> =
         (0..=80).map(|k| k as f64 * 0.01).map(|t| (t, womersley.flow_rate(t + cfg.t_fill) * 1e-3)).collect();
     let fig_q = args.out.join("outlet_flow.png");
-    let colours = [RGBColor(200, 40, 40), RGBColor(40, 80, 220), RGBColor(40, 160, 60), RGBColor(160, 60, 160)];
+    let colours = [
+        RGBColor(200, 40, 40),
+        RGBColor(40, 80, 220),
+        RGBColor(40, 160, 60),
+        RGBColor(160, 60, 160),
+        RGBColor(200, 140, 20),
+    ];
     figures::lines(
         &fig_q,
         "flow rate over the beat",
@@ -223,6 +289,61 @@ fn run(args: &Args) -> sphkit::Result<bool> {
             )
             .collect::<Vec<_>>(),
     )?;
+    let probes_csv = args.out.join("wall_probes.csv");
+    let mut pcsv =
+        std::fs::File::create(&probes_csv).map_err(|e| SphError::Output(format!("{}: {e}", probes_csv.display())))?;
+    let mut head = vec!["t_s".to_string(), "beat_time_s".to_string()];
+    for (name, _) in &geo.wall_probes {
+        head.push(format!("p_blood_{name}_Pa"));
+        if args.elastic_wall {
+            head.push(format!("displacement_{name}_mm"));
+            head.push(format!("von_mises_{name}_Pa"));
+        }
+    }
+    let _ = writeln!(pcsv, "{}", head.join(","));
+    let show = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    for s in &samples {
+        let mut row = vec![s.t.to_string(), (s.t - cfg.t_fill).to_string()];
+        for (pb, solid) in &s.probes {
+            row.push(show(*pb));
+            if args.elastic_wall {
+                row.push(show(solid.map(|v| v.0)));
+                row.push(show(solid.map(|v| v.1)));
+            }
+        }
+        let _ = writeln!(pcsv, "{}", row.join(","));
+    }
+    let probe_series: Vec<figures::Series> = geo
+        .wall_probes
+        .iter()
+        .enumerate()
+        .map(|(k, (name, _))| {
+            let pts = beat.iter().filter_map(|s| s.probes[k].0.map(|p| (s.t - cfg.t_fill, p))).collect();
+            (name.as_str(), pts, colours[k % colours.len()])
+        })
+        .collect();
+    let fig_probes = args.out.join("wall_probes.png");
+    figures::lines(
+        &fig_probes,
+        "blood pressure beside the wall probes (relative to the outlets)",
+        "time in the beat [s]",
+        "p [Pa]",
+        &probe_series,
+        &[],
+    )?;
+    if args.elastic_wall {
+        let moved: Vec<String> = geo
+            .wall_probes
+            .iter()
+            .enumerate()
+            .map(|(k, (name, _))| {
+                let d = beat.iter().filter_map(|s| s.probes[k].1.map(|v| v.0)).fold(0.0, f64::max);
+                let sv = beat.iter().filter_map(|s| s.probes[k].1.map(|v| v.1)).fold(0.0, f64::max);
+                format!("{name} {:.2} µm, {:.0} Pa", 1e3 * d, sv)
+            })
+            .collect();
+        println!("  free wall probes, largest displacement and von Mises stress: {}", moved.join("; "));
+    }
     let per_outlet: Vec<String> =
         names.iter().zip(&volumes).map(|(n, v)| format!("{n} {:.2}", v * cfg.every * 1e-3)).collect();
     println!(
@@ -244,13 +365,20 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         if ok { "" } else { ": FAILED" }
     );
     println!(
-        "  figures {}, {}, {}; CSV {}",
+        "  figures {}, {}, {}, {}; CSV {}, {}",
         systole_fig.map_or("(no systole frame)".to_string(), |p: PathBuf| p.display().to_string()),
         fig_p.display(),
         fig_q.display(),
-        csv_path.display()
+        fig_probes.display(),
+        csv_path.display(),
+        probes_csv.display()
     );
     Ok(ok)
+}
+
+/// Von Mises stress of a solid particle from its deviatoric stress (the pressure drops out).
+fn von_mises(s: &sphkit::Tensor<3>) -> f64 {
+    (1.5 * s.component_mul(s).sum()).sqrt()
 }
 
 /// Velocity magnitude of the particles within a spacing of the plane y = `y_mid` (the plane of

@@ -167,3 +167,39 @@ fn mesh_with_unknown_or_missing_patches_is_refused() {
     assert!(matches!(rename("inlet", "outlet_CCA"), Err(sphkit::SphError::IncompatibleBoundary { .. })));
     assert!(rename("outlet_ECA", "outlet_external").is_ok());
 }
+
+#[test]
+fn elastic_wall_has_free_probes_and_the_wall_wave_speed_sets_the_step() {
+    let mut cfg = carotid::Config::new();
+    let (rigid, _, _) = carotid::build(&cfg).unwrap();
+    cfg.elastic_wall = true;
+    let (mut sim, _, g) = carotid::build(&cfg).unwrap();
+    let p = sim.particles();
+    let free: Vec<usize> = p.alive_indices().filter(|&i| p.material()[i] == 1 && !p.fixed()[i]).collect();
+    let fixed = p.alive_indices().filter(|&i| p.material()[i] == 1 && p.fixed()[i]).count();
+    assert_eq!(free.len(), g.wall_probes.len(), "one free particle per probe");
+    assert!(fixed > 2000, "{fixed} fixed wall particles of the wall material");
+    for &i in &free {
+        let k = (p.group()[i] - carotid::PROBE_GROUP) as usize;
+        let d = (p.pos()[i] - g.wall_probes[k].1).norm();
+        assert!(d < 1.5 * cfg.dx && g.signed_distance(&p.pos()[i]) < cfg.dx, "probe {k} {d} mm off its point");
+    }
+    // The wall's P-wave speed, sqrt((K + 4G/3)/ρ) = 75 m/s, against the blood's 4.4 m/s.
+    let (e, nu) = (carotid::WALL_E, carotid::WALL_NU);
+    let m = e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
+    let c_p = (m / carotid::WALL_RHO).sqrt();
+    let ratio = rigid.dt() / sim.dt();
+    let expected = (c_p + 1.5 * carotid::PEAK) / (carotid::C0 + 1.5 * carotid::PEAK);
+    println!("c_p {c_p:.0} mm/s; dt rigid / elastic = {ratio:.2} (signal speeds give {expected:.2})");
+    assert!(ratio > 0.8 * expected && ratio < 1.25 * expected, "dt ratio {ratio} vs {expected}");
+    // A short run: nothing blows up and the probes stay in the wall.
+    sim.run_until(0.004).unwrap();
+    let p = sim.particles();
+    for &i in &free {
+        assert!(
+            (p.pos()[i] - p.init_pos()[i]).norm() < 0.01 * cfg.dx,
+            "probe moved {:?}",
+            p.pos()[i] - p.init_pos()[i]
+        );
+    }
+}

@@ -17,7 +17,7 @@ use sphkit::{
 use sphkit_boundaries::profiles::{VelocityFn, Womersley, WomersleyGeometry};
 use sphkit_boundaries::{Inlet, Lifecycle, LifecycleStats, Outlet};
 use sphkit_kernels::QuinticSpline;
-use sphkit_materials::NewtonianFluid;
+use sphkit_materials::{JaumannElastic, NewtonianFluid};
 use std::f64::consts::PI;
 use std::sync::{Arc, Mutex};
 
@@ -45,6 +45,14 @@ pub const L_CCA: f64 = 20.0;
 pub const C0: f64 = 4400.0;
 /// Wall layers (quintic support 3h, h = dx).
 pub const LAYERS: f64 = 3.0;
+/// Vessel wall density (g/mm³), validation.md section 6.
+pub const WALL_RHO: f64 = 1.1e-3;
+/// Vessel wall Young's modulus (Pa = g/(mm·s²)).
+pub const WALL_E: f64 = 3.61e5;
+/// Vessel wall Poisson's ratio.
+pub const WALL_NU: f64 = 0.49;
+/// Group of the first free wall probe; probe `k` has group `PROBE_GROUP + k`.
+pub const PROBE_GROUP: u32 = 100;
 
 /// A centreline segment with linearly varying radius.
 #[derive(Debug, Clone, Copy)]
@@ -98,6 +106,9 @@ pub struct Geometry {
     pub apex: Vector<3>,
     /// Unit vector from the apex into the lumen.
     pub apex_inward: Vector<3>,
+    /// Named points on the wall where the wall's state and the blood pressure beside it are
+    /// recorded (the paper's free probe particles).
+    pub wall_probes: Vec<(String, Vector<3>)>,
     /// Per mesh patch: whether it is wall.
     mesh_walls: Vec<bool>,
 }
@@ -140,6 +151,7 @@ impl Geometry {
             outlet_names: vec!["ICA".into(), "ECA".into()],
             apex: b,
             apex_inward: -Vector::<3>::z(),
+            wall_probes: Vec::new(),
             mesh_walls: Vec::new(),
         };
         // March along the bisector of the branches from the bifurcation until the lumen ends.
@@ -150,6 +162,18 @@ impl Geometry {
         }
         g.apex = b + bis * s;
         g.apex_inward = -bis;
+        // Probes on the wall out of the bifurcation plane (+y), where the wall is smooth.
+        let on_wall = |k: usize, t: f64| {
+            let s = &g.segments[k];
+            s.a + (s.b - s.a) * t + Vector::<3>::y() * (s.ra + (s.rb - s.ra) * t)
+        };
+        g.wall_probes = vec![
+            ("apex".to_string(), g.apex),
+            ("CCA".to_string(), on_wall(0, 2.0 / 3.0)),
+            ("bulb".to_string(), on_wall(1, 1.0)),
+            ("ICA".to_string(), on_wall(3, 0.5)),
+            ("ECA".to_string(), on_wall(4, 0.5)),
+        ];
         g
     }
 
@@ -208,6 +232,7 @@ impl Geometry {
             outlet_names,
             apex: inlet.centre,
             apex_inward: -inlet.normal,
+            wall_probes: Vec::new(),
         };
         let target = g.outlets.iter().map(|o| o.centre).sum::<Vector<3>>() / g.outlets.len() as f64;
         let dir = (inlet.centre - target).normalize();
@@ -218,6 +243,7 @@ impl Geometry {
         }
         g.apex = target + dir * s;
         g.apex_inward = dir;
+        g.wall_probes = vec![("apex".to_string(), g.apex)];
         Ok(g)
     }
 
@@ -323,6 +349,12 @@ pub struct Config {
     pub t_fill: f64,
     /// Output interval (s).
     pub every: f64,
+    /// Layers of wall particles (3, the quintic kernel's support; 1: the paper's single layer).
+    pub wall_layers: usize,
+    /// The paper's wall: particles of the elastic wall material (E = 3.61e5 Pa, ν = 0.49),
+    /// fixed, except one free particle at each of [`Geometry::wall_probes`]; rigid dummy
+    /// particles stay next to the inlet and the outlets. Off: rigid dummy walls throughout.
+    pub elastic_wall: bool,
     /// A point of the particle lattice (default: the corner of the vessel's bounds). Two
     /// vessels built on the same lattice differ only where their shapes do.
     pub origin: Option<Vector<3>>,
@@ -333,7 +365,7 @@ impl Config {
     /// beat runs in minutes), 0.6 s to fill the empty vessel (at dx = 1 mm it takes about
     /// 0.5 s before both outlets deliver), output every 0.02 s.
     pub fn new() -> Self {
-        Self { dx: 1.25, t_fill: 0.6, every: 0.02, origin: None }
+        Self { dx: 1.25, t_fill: 0.6, every: 0.02, wall_layers: 3, elastic_wall: false, origin: None }
     }
 }
 
@@ -433,6 +465,10 @@ pub fn build_in(
     let (_, hi) = g.bounds(ext + dx);
     let lo = lattice_origin(cfg, &g);
     let mut inits = Vec::new();
+    // Wall particles fill `wall_layers` spacings outside the lumen (the rim around the mothers
+    // and past the outlets included); the mothers always fill LAYERS behind the inlet, so that
+    // the new-borns have a full kernel support.
+    let wall = cfg.wall_layers as f64 * dx;
     for x in lattice(lo, hi, dx) {
         if let Some(along) = Geometry::beyond(&g.inlet, &x, ext) {
             // Behind the inlet cap: mothers in the lumen, walls around them, nothing further.
@@ -440,7 +476,7 @@ pub fn build_in(
                 let radial = ((x - g.inlet.centre) - g.inlet.normal * along).norm();
                 if radial < g.inlet.radius {
                     inits.push(ParticleInit::new(x, m, RHO, h_m).with_status(LifeStatus::Mother).with_group(0));
-                } else {
+                } else if radial < g.inlet.radius + wall {
                     inits.push(ParticleInit::new(x, m, RHO, h).with_status(LifeStatus::Wall));
                 }
             }
@@ -449,7 +485,7 @@ pub fn build_in(
         let sd = g.signed_distance(&x);
         if let Some(along) = g.outlets.iter().find_map(|o| Geometry::beyond(o, &x, ext)) {
             // Past an outlet cap: the wall goes on for its layers, the lumen stays empty.
-            if along < ext && (0.0..ext).contains(&sd) {
+            if along < ext && (0.0..wall).contains(&sd) {
                 inits.push(ParticleInit::new(x, m, RHO, h).with_status(LifeStatus::Wall));
             }
             continue;
@@ -463,9 +499,12 @@ pub fn build_in(
                         .with_group(0),
                 );
             }
-        } else if sd < ext {
+        } else if sd < wall {
             inits.push(ParticleInit::new(x, m, RHO, h).with_status(LifeStatus::Wall));
         }
+    }
+    if cfg.elastic_wall {
+        make_elastic(cfg, &g, &mut inits);
     }
     // Killers on each outlet disc (a square grid in the cap's plane) and a ring half a spacing
     // inside the wall, so that no fluid slips between the outermost lanes and the wall.
@@ -503,10 +542,43 @@ pub fn build_in(
         shepard_every: 20,
         ..Default::default()
     };
-    let sim = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
+    let mut builder = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
         .material(NewtonianFluid::new(RHO, C0, MU)?)
         .boundary(lc)
-        .params(params)
-        .build()?;
-    Ok((sim, stats, g))
+        .params(params);
+    if cfg.elastic_wall {
+        builder = builder.material(JaumannElastic::new(WALL_RHO, WALL_E, WALL_NU)?);
+    }
+    Ok((builder.build()?, stats, g))
+}
+
+/// Turns the dummy wall particles into fixed particles of the wall material (material 1),
+/// except within two spacings of the inlet and outlet caps (an adult solid touching a killer
+/// would start dying), and frees the first-layer particle nearest each wall probe.
+fn make_elastic(cfg: &Config, g: &Geometry, inits: &mut [ParticleInit<3>]) {
+    let dx = cfg.dx;
+    let near_cap =
+        |x: &Vector<3>| std::iter::once(&g.inlet).chain(&g.outlets).any(|o| (x - o.centre).dot(&o.normal) > -2.0 * dx);
+    let mut solid = Vec::new();
+    for (k, p) in inits.iter_mut().enumerate() {
+        if p.status == LifeStatus::Wall && !near_cap(&p.pos) {
+            p.status = LifeStatus::Adult;
+            p.material = 1;
+            p.rho = WALL_RHO;
+            p.mass = WALL_RHO * dx.powi(3);
+            p.fixed = true;
+            solid.push(k);
+        }
+    }
+    for (n, (_, x)) in g.wall_probes.iter().enumerate() {
+        let nearest = solid
+            .iter()
+            .copied()
+            .filter(|&k| inits[k].fixed && g.signed_distance(&inits[k].pos) < dx)
+            .min_by(|&a, &b| (inits[a].pos - x).norm().total_cmp(&(inits[b].pos - x).norm()));
+        if let Some(k) = nearest {
+            inits[k].fixed = false;
+            inits[k].group = PROBE_GROUP + n as u32;
+        }
+    }
 }
