@@ -8,9 +8,8 @@
 //! systole (paper Fig. 20), pressure at the bifurcation apex over the beat (Fig. 25), flow rate
 //! through each outlet, the ICA:ECA split, and the blood pressure beside five wall probes
 //! (apex, CCA, bulb, ICA, ECA). Walls are rigid, three layers of dummy particles, by default;
-//! `--wall-layers 1 --elastic-wall` gives the paper's wall: one layer of fixed particles of the
-//! wall material with a free particle at each probe (about 30 min: the wall's P-wave speed cuts
-//! the time step 16-fold). Pressures are relative to the outlets'. `--stl` takes the vessel from
+//! `--wall-layers 1 --elastic-wall` gives the paper's wall: one fixed layer with a free particle
+//! of the wall material at each probe (the wall's P-wave speed cuts the time step 16-fold). Pressures are relative to the outlets'. `--stl` takes the vessel from
 //! a surface mesh. Exits non-zero if fluid leaks through the wall or an outlet carries no flow.
 //!
 //! ```text
@@ -58,9 +57,9 @@ struct Args {
     /// fixed layer, held by the repulsive wall force alone.
     #[arg(long, default_value_t = 3)]
     wall_layers: usize,
-    /// The paper's wall: fixed particles of the wall material (E = 3.61e5 Pa, ν = 0.49) with a
-    /// free particle at each wall probe. The wall's P-wave speed (75 m/s) makes the time step
-    /// about 17 times smaller than with rigid walls.
+    /// The paper's free wall probes: a free particle of the wall material (E = 3.61e5 Pa,
+    /// ν = 0.49) at each wall probe, held by fixed particles of that material around it. Its
+    /// P-wave speed (75 m/s) makes the time step about 16 times smaller than with rigid walls.
     #[arg(long)]
     elastic_wall: bool,
     /// Take the vessel from STL instead: one ASCII file with `solid` blocks named `wall…`,

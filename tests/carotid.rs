@@ -178,7 +178,7 @@ fn elastic_wall_has_free_probes_and_the_wall_wave_speed_sets_the_step() {
     let free: Vec<usize> = p.alive_indices().filter(|&i| p.material()[i] == 1 && !p.fixed()[i]).collect();
     let fixed = p.alive_indices().filter(|&i| p.material()[i] == 1 && p.fixed()[i]).count();
     assert_eq!(free.len(), g.wall_probes.len(), "one free particle per probe");
-    assert!(fixed > 2000, "{fixed} fixed wall particles of the wall material");
+    assert!(fixed >= 4 * free.len(), "{fixed} fixed wall particles of the wall material hold the probes");
     for &i in &free {
         let k = (p.group()[i] - carotid::PROBE_GROUP) as usize;
         let d = (p.pos()[i] - g.wall_probes[k].1).norm();
@@ -202,4 +202,23 @@ fn elastic_wall_has_free_probes_and_the_wall_wave_speed_sets_the_step() {
             p.pos()[i] - p.init_pos()[i]
         );
     }
+}
+
+#[test]
+fn single_wall_layer_holds_the_blood() {
+    let mut cfg = carotid::Config::new();
+    let (thick, _, _) = carotid::build(&cfg).unwrap();
+    cfg.wall_layers = 1;
+    let (mut sim, stats, g) = carotid::build(&cfg).unwrap();
+    let (n1, n3) = (sim.particles().count_status(LifeStatus::Wall), thick.particles().count_status(LifeStatus::Wall));
+    assert!(n1 * 5 < n3 * 2, "one layer {n1} against three {n3} wall particles");
+    sim.run_until(0.06).unwrap();
+    let p = sim.particles();
+    let leaked = p
+        .alive_indices()
+        .filter(|&i| p.status()[i] == LifeStatus::Adult && g.signed_distance(&p.pos()[i]) > cfg.dx)
+        .count();
+    let born = stats.lock().unwrap().inlets[0].total_count;
+    println!("one layer ({n1} wall particles) after 0.06 s: {born} births, {leaked} outside the lumen");
+    assert!(born > 100 && leaked == 0, "{born} births, {leaked} outside the lumen");
 }

@@ -351,9 +351,9 @@ pub struct Config {
     pub every: f64,
     /// Layers of wall particles (3, the quintic kernel's support; 1: the paper's single layer).
     pub wall_layers: usize,
-    /// The paper's wall: particles of the elastic wall material (E = 3.61e5 Pa, ν = 0.49),
-    /// fixed, except one free particle at each of [`Geometry::wall_probes`]; rigid dummy
-    /// particles stay next to the inlet and the outlets. Off: rigid dummy walls throughout.
+    /// The paper's free wall probes: at each of [`Geometry::wall_probes`] a free particle of
+    /// the elastic wall material (E = 3.61e5 Pa, ν = 0.49), held by fixed particles of the
+    /// same material around it, in a wall of fixed dummy particles. Off: no free particle.
     pub elastic_wall: bool,
     /// A point of the particle lattice (default: the corner of the vessel's bounds). Two
     /// vessels built on the same lattice differ only where their shapes do.
@@ -552,33 +552,35 @@ pub fn build_in(
     Ok((builder.build()?, stats, g))
 }
 
-/// Turns the dummy wall particles into fixed particles of the wall material (material 1),
-/// except within two spacings of the inlet and outlet caps (an adult solid touching a killer
-/// would start dying), and frees the first-layer particle nearest each wall probe.
+/// Frees a wall particle at each wall probe and makes it, with the wall particles within 1.5
+/// spacings of it, the wall material (material 1); the neighbours stay fixed and hold the
+/// probe elastically. The rest of the wall stays rigid dummy particles: fixed particles of a
+/// solid do not mirror the blood's pressure as dummy particles do, and a whole wall of them,
+/// held by the repulsive force alone, let blood through within 0.27 s. Probes within two
+/// spacings of a cap are skipped (an adult solid touching a killer would start dying).
 fn make_elastic(cfg: &Config, g: &Geometry, inits: &mut [ParticleInit<3>]) {
     let dx = cfg.dx;
     let near_cap =
         |x: &Vector<3>| std::iter::once(&g.inlet).chain(&g.outlets).any(|o| (x - o.centre).dot(&o.normal) > -2.0 * dx);
-    let mut solid = Vec::new();
-    for (k, p) in inits.iter_mut().enumerate() {
-        if p.status == LifeStatus::Wall && !near_cap(&p.pos) {
-            p.status = LifeStatus::Adult;
-            p.material = 1;
-            p.rho = WALL_RHO;
-            p.mass = WALL_RHO * dx.powi(3);
-            p.fixed = true;
-            solid.push(k);
-        }
-    }
+    let walls: Vec<usize> = (0..inits.len()).filter(|&k| inits[k].status == LifeStatus::Wall).collect();
     for (n, (_, x)) in g.wall_probes.iter().enumerate() {
-        let nearest = solid
+        let probe = walls
             .iter()
             .copied()
-            .filter(|&k| inits[k].fixed && g.signed_distance(&inits[k].pos) < dx)
+            .filter(|&k| !near_cap(&inits[k].pos) && g.signed_distance(&inits[k].pos) < dx)
             .min_by(|&a, &b| (inits[a].pos - x).norm().total_cmp(&(inits[b].pos - x).norm()));
-        if let Some(k) = nearest {
-            inits[k].fixed = false;
-            inits[k].group = PROBE_GROUP + n as u32;
+        let Some(probe) = probe else { continue };
+        let centre = inits[probe].pos;
+        for &k in &walls {
+            if (inits[k].pos - centre).norm() < 1.5 * dx && inits[k].status == LifeStatus::Wall {
+                let p = &mut inits[k];
+                p.status = LifeStatus::Adult;
+                p.material = 1;
+                p.rho = WALL_RHO;
+                p.mass = WALL_RHO * dx.powi(3);
+                p.fixed = k != probe;
+                p.group = if k == probe { PROBE_GROUP + n as u32 } else { 0 };
+            }
         }
     }
 }
