@@ -56,6 +56,10 @@ struct Args {
     /// δ-SPH and particle shifting in the laminar mode too (always on in the paper's case).
     #[arg(long)]
     regularise: bool,
+    /// Background pressure in units of ρU² (also held at the outlet); default 0 (1 made the
+    /// laminar reattachment shorter, not longer).
+    #[arg(long)]
+    background: Option<f64>,
     /// Downstream length in step heights (laminar default: 4 reattachment lengths, at least 12).
     #[arg(long)]
     length: Option<f64>,
@@ -95,6 +99,9 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         cfg.n = n;
     }
     cfg.regularise |= args.regularise;
+    if let Some(p) = args.background {
+        cfg.background = p;
+    }
     if let Some(l) = args.length {
         cfg.geometry.length = l;
     }
@@ -256,18 +263,19 @@ fn figures_and_csv(
         &[],
         2,
     )?;
-    // Paper Fig. 14: pressure relative to the outlet (p = 0 there).
+    // Paper Fig. 14: pressure relative to the outlet (where it is the background pressure).
+    let p_out = cfg.background;
     let p_scale = p
         .alive_indices()
         .filter(|&i| p.status()[i] == LifeStatus::Adult && p.material()[i] == 0)
-        .map(|i| p.p()[i].abs())
+        .map(|i| (p.p()[i] - p_out).abs())
         .fold(0.0, f64::max)
         .max(1e-12);
     let fig_p = args.out.join("pressure.png");
     figures::scatter(
         &fig_p,
         &format!("p − p_outlet at t = {:.0} H/U (blue −{p_scale:.3}, red {p_scale:.3} ρU²)", sim.time()),
-        &field(&|i| p.p()[i] / p_scale),
+        &field(&|i| (p.p()[i] - p_out) / p_scale),
         xs,
         ys,
         (1600, 0),

@@ -103,6 +103,10 @@ pub struct Config {
     /// δ-SPH density diffusion and particle shifting (and, at high Re, a little artificial
     /// viscosity) against the particle noise of a WCSPH shear layer.
     pub regularise: bool,
+    /// Background pressure (units ρU²), also held at the outlet, to keep the pressure positive
+    /// behind the step. Off by default: it did not help here (Re 100: x_r/h 2.445 with 1 ρU²
+    /// against 2.674 without; Re 400 with `regularise`: 6.401 against 6.547).
+    pub background: f64,
     /// Simulated time in units of h/U.
     pub t_end: f64,
     /// Start of the time average of the near-wall velocity.
@@ -123,6 +127,7 @@ impl Config {
             profile: Profile::Parabolic,
             elastic: None,
             regularise: false,
+            background: 0.0,
             t_end: 2.0 * length,
             t_average: length,
         }
@@ -139,6 +144,7 @@ impl Config {
             profile: Profile::Uniform,
             elastic: None,
             regularise: true,
+            background: 0.0,
             t_end: 40.0,
             t_average: 20.0,
         }
@@ -289,7 +295,7 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
     }
     let lc = Lifecycle::new()
         .inlet(0, Inlet::new("inlet", velocity, rho0))
-        .outlet(1, Outlet::new("outlet").with_pressure(0.0));
+        .outlet(1, Outlet::new("outlet").with_pressure(cfg.background * rho0 * U_MEAN * U_MEAN));
     let u_max = cfg.u_max();
     let mut params = SolverParams {
         wall_repulsion: Some(sphkit::WallRepulsion { strength: u_max * u_max, cutoff: 1.0 }),
@@ -307,7 +313,10 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
         params.artificial_viscosity = Some(sphkit::ArtificialViscosity { alpha: 0.02, beta: 0.0 });
     }
     let mut b = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
-        .material(NewtonianFluid::new(rho0, cfg.c0(), rho0 * cfg.nu())?)
+        .material(
+            NewtonianFluid::new(rho0, cfg.c0(), rho0 * cfg.nu())?
+                .with_background_pressure(cfg.background * rho0 * U_MEAN * U_MEAN)?,
+        )
         .boundary(lc)
         .params(params);
     if let Some(w) = cfg.elastic {
@@ -468,7 +477,7 @@ pub fn run(
             rec.field.sample(sim);
         }
         if let Some(p) = sim.probe_pressure(&edge) {
-            rec.edge_pressure.push((t, p));
+            rec.edge_pressure.push((t, p - cfg.background * U_MEAN * U_MEAN));
         }
         let p = sim.particles();
         rec.fluid
