@@ -142,8 +142,7 @@ impl TriMesh {
         let mut f = std::io::BufWriter::new(std::fs::File::create(path).map_err(err)?);
         for (k, name) in self.patches.iter().enumerate() {
             writeln!(f, "solid {name}").map_err(err)?;
-            for (t, tri) in self.triangles.iter().enumerate().filter(|(t, _)| self.patch_of[*t] == k) {
-                let _ = t;
+            for (_, tri) in self.triangles.iter().enumerate().filter(|(t, _)| self.patch_of[*t] == k) {
                 let n = (tri[1] - tri[0]).cross(&(tri[2] - tri[0])).normalize();
                 writeln!(f, "  facet normal {:e} {:e} {:e}\n    outer loop", n[0], n[1], n[2]).map_err(err)?;
                 for v in tri {
