@@ -252,14 +252,21 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let pressure: Vec<(f64, f64)> = beat.iter().filter_map(|s| s.p_apex.map(|p| (s.t - cfg.t_fill, p))).collect();
     let peak_p = pressure.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
     let fig_p = args.out.join("bifurcation_pressure.png");
-    figures::lines(
-        &fig_p,
-        "pressure at the bifurcation apex (relative to the outlets)",
-        "time in the beat [s]",
-        "p [Pa]",
-        &[("SPH", pressure.clone(), RGBColor(200, 40, 40))],
-        &[],
-    )?;
+    // A short run may end before the blood reaches the apex: say so rather than stop on an
+    // empty chart (the check below then fails the run), and leave no stale figure behind.
+    if pressure.is_empty() {
+        println!("  no blood at the apex during the recorded beat: no pressure figure");
+        let _ = std::fs::remove_file(&fig_p);
+    } else {
+        figures::lines(
+            &fig_p,
+            "pressure at the bifurcation apex (relative to the outlets)",
+            "time in the beat [s]",
+            "p [Pa]",
+            &[("SPH", pressure.clone(), RGBColor(200, 40, 40))],
+            &[],
+        )?;
+    }
     let series_of = |f: &dyn Fn(&Sample) -> f64| -> Vec<(f64, f64)> {
         beat.iter().map(|s| (s.t - cfg.t_fill, f(s) * 1e-3)).collect()
     };
@@ -322,14 +329,19 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         })
         .collect();
     let fig_probes = args.out.join("wall_probes.png");
-    figures::lines(
-        &fig_probes,
-        "blood pressure beside the wall probes (relative to the outlets)",
-        "time in the beat [s]",
-        "p [Pa]",
-        &probe_series,
-        &[],
-    )?;
+    if probe_series.iter().all(|s| s.1.is_empty()) {
+        println!("  no blood beside the wall probes during the recorded beat: no probe figure");
+        let _ = std::fs::remove_file(&fig_probes);
+    } else {
+        figures::lines(
+            &fig_probes,
+            "blood pressure beside the wall probes (relative to the outlets)",
+            "time in the beat [s]",
+            "p [Pa]",
+            &probe_series,
+            &[],
+        )?;
+    }
     if args.elastic_wall {
         let moved: Vec<String> = geo
             .wall_probes
@@ -354,24 +366,22 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     );
     let ok = leaked == 0 && volumes.iter().all(|&v| v > 0.0) && !pressure.is_empty();
     let split: Vec<String> =
-        volumes.iter().map(|v| if v_out > 0.0 { format!("{:.0}", 100.0 * v / v_out) } else { "NaN".into() }).collect();
+        volumes.iter().map(|v| if v_out > 0.0 { format!("{:.0}", 100.0 * v / v_out) } else { "n/a".into() }).collect();
+    let peak = if pressure.is_empty() { "n/a".to_string() } else { format!("{peak_p:.0}") };
     println!(
-        "carotid_bifurcation: particles {}, {} split {}, peak bifurcation pressure {:.0} Pa{}",
+        "carotid_bifurcation: particles {}, {} split {}, peak bifurcation pressure {peak} Pa{}",
         sim.particles().n_alive(),
         names.join(":"),
         split.join(":"),
-        peak_p,
         if ok { "" } else { ": FAILED" }
     );
-    println!(
-        "  figures {}, {}, {}, {}; CSV {}, {}",
-        systole_fig.map_or("(no systole frame)".to_string(), |p: PathBuf| p.display().to_string()),
-        fig_p.display(),
-        fig_q.display(),
-        fig_probes.display(),
-        csv_path.display(),
-        probes_csv.display()
-    );
+    let figs: Vec<String> = systole_fig
+        .iter()
+        .chain([&fig_p, &fig_q, &fig_probes])
+        .filter(|p| p.exists())
+        .map(|p| p.display().to_string())
+        .collect();
+    println!("  figures {}; CSV {}, {}", figs.join(", "), csv_path.display(), probes_csv.display());
     Ok(ok)
 }
 
