@@ -192,6 +192,21 @@ fn elastic_wall_has_free_probes_and_the_wall_wave_speed_sets_the_step() {
     let expected = (c_p + 1.5 * carotid::PEAK) / (carotid::C0 + 1.5 * carotid::PEAK);
     println!("c_p {c_p:.0} mm/s; dt rigid / elastic = {ratio:.2} (signal speeds give {expected:.2})");
     assert!(ratio > 0.8 * expected && ratio < 1.25 * expected, "dt ratio {ratio} vs {expected}");
+    // In a single wall layer the patch still reaches behind each probe: a probe held only
+    // within its layer has no stiffness across the wall.
+    let mut thin = cfg;
+    thin.wall_layers = 1;
+    let (one, _, _) = carotid::build(&thin).unwrap();
+    let q = one.particles();
+    for k in 0..g.wall_probes.len() {
+        let probe = q.alive_indices().find(|&i| q.group()[i] == carotid::PROBE_GROUP + k as u32).unwrap();
+        let behind = q
+            .alive_indices()
+            .filter(|&i| q.material()[i] == 1 && q.fixed()[i] && (q.pos()[i] - q.pos()[probe]).norm() < 1.5 * cfg.dx)
+            .filter(|&i| g.signed_distance(&q.pos()[i]) > g.signed_distance(&q.pos()[probe]) + 0.5 * cfg.dx)
+            .count();
+        assert!(behind >= 1, "probe {k} has nothing behind it in a single wall layer");
+    }
     // A short run: nothing blows up and the probes stay in the wall.
     sim.run_until(0.004).unwrap();
     let p = sim.particles();

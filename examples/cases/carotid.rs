@@ -554,32 +554,41 @@ pub fn build_in(
 
 /// Frees a wall particle at each wall probe and makes it, with the wall particles within 1.5
 /// spacings of it, the wall material (material 1); the neighbours stay fixed and hold the
-/// probe elastically. The rest of the wall stays rigid dummy particles: fixed particles of a
-/// solid do not mirror the blood's pressure as dummy particles do, and a whole wall of them,
-/// held by the repulsive force alone, let blood through within 0.27 s. Probes within two
-/// spacings of a cap are skipped (an adult solid touching a killer would start dying).
-fn make_elastic(cfg: &Config, g: &Geometry, inits: &mut [ParticleInit<3>]) {
+/// probe elastically. The patch is completed to three layers where the wall is thinner: a
+/// probe held only by its neighbours in one layer has no first-order stiffness across the
+/// wall (a membrane without tension), and the blood pushed one out of a single layer in 0.09 s.
+/// The rest of the wall stays rigid dummy particles: fixed particles of a solid do not mirror
+/// the blood's pressure as dummy particles do, and a whole wall of them, held by the repulsive
+/// force alone, let blood through within 0.27 s. Probes within two spacings of a cap are
+/// skipped (an adult solid touching a killer would start dying).
+fn make_elastic(cfg: &Config, g: &Geometry, inits: &mut Vec<ParticleInit<3>>) {
     let dx = cfg.dx;
     let near_cap =
         |x: &Vector<3>| std::iter::once(&g.inlet).chain(&g.outlets).any(|o| (x - o.centre).dot(&o.normal) > -2.0 * dx);
-    let walls: Vec<usize> = (0..inits.len()).filter(|&k| inits[k].status == LifeStatus::Wall).collect();
+    let solid =
+        |x: Vector<3>| ParticleInit::new(x, WALL_RHO * dx.powi(3), WALL_RHO, dx).with_material(1).with_fixed(true);
     for (n, (_, x)) in g.wall_probes.iter().enumerate() {
-        let probe = walls
-            .iter()
-            .copied()
-            .filter(|&k| !near_cap(&inits[k].pos) && g.signed_distance(&inits[k].pos) < dx)
+        let probe = (0..inits.len())
+            .filter(|&k| {
+                inits[k].status == LifeStatus::Wall && !near_cap(&inits[k].pos) && g.signed_distance(&inits[k].pos) < dx
+            })
             .min_by(|&a, &b| (inits[a].pos - x).norm().total_cmp(&(inits[b].pos - x).norm()));
         let Some(probe) = probe else { continue };
         let centre = inits[probe].pos;
-        for &k in &walls {
-            if (inits[k].pos - centre).norm() < 1.5 * dx && inits[k].status == LifeStatus::Wall {
-                let p = &mut inits[k];
-                p.status = LifeStatus::Adult;
-                p.material = 1;
-                p.rho = WALL_RHO;
-                p.mass = WALL_RHO * dx.powi(3);
-                p.fixed = k != probe;
-                p.group = if k == probe { PROBE_GROUP + n as u32 } else { 0 };
+        // The patch: lattice sites within 1.5 spacings, outside the lumen, up to three layers.
+        for offset in lattice(Vector::<3>::repeat(-2.5 * dx), Vector::<3>::repeat(2.5 * dx), dx) {
+            let site = centre + offset;
+            let sd = g.signed_distance(&site);
+            if (site - centre).norm() > 1.5 * dx || !(0.0..LAYERS * dx).contains(&sd) {
+                continue;
+            }
+            match inits.iter().position(|p| (p.pos - site).norm() < 0.1 * dx) {
+                Some(k) if inits[k].status == LifeStatus::Wall => {
+                    let group = if k == probe { PROBE_GROUP + n as u32 } else { 0 };
+                    inits[k] = solid(site).with_fixed(k != probe).with_group(group);
+                }
+                Some(_) => {}
+                None => inits.push(solid(site)),
             }
         }
     }
