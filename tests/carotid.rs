@@ -178,7 +178,7 @@ fn elastic_wall_has_free_probes_and_the_wall_wave_speed_sets_the_step() {
     let free: Vec<usize> = p.alive_indices().filter(|&i| p.material()[i] == 1 && !p.fixed()[i]).collect();
     let fixed = p.alive_indices().filter(|&i| p.material()[i] == 1 && p.fixed()[i]).count();
     assert_eq!(free.len(), g.wall_probes.len(), "one free particle per probe");
-    assert!(fixed >= 4 * free.len(), "{fixed} fixed wall particles of the wall material hold the probes");
+    assert!(fixed >= 3 * free.len(), "{fixed} fixed wall particles of the wall material hold the probes");
     for &i in &free {
         let k = (p.group()[i] - carotid::PROBE_GROUP) as usize;
         let d = (p.pos()[i] - g.wall_probes[k].1).norm();

@@ -552,15 +552,15 @@ pub fn build_in(
     Ok((builder.build()?, stats, g))
 }
 
-/// Frees a wall particle at each wall probe and makes it, with the wall particles within 1.5
-/// spacings of it, the wall material (material 1); the neighbours stay fixed and hold the
-/// probe elastically. The patch is completed to three layers where the wall is thinner: a
-/// probe held only by its neighbours in one layer has no first-order stiffness across the
-/// wall (a membrane without tension), and the blood pushed one out of a single layer in 0.09 s.
-/// The rest of the wall stays rigid dummy particles: fixed particles of a solid do not mirror
-/// the blood's pressure as dummy particles do, and a whole wall of them, held by the repulsive
-/// force alone, let blood through within 0.27 s. Probes within two spacings of a cap are
-/// skipped (an adult solid touching a killer would start dying).
+/// Frees the first-layer wall particle at each wall probe and makes it the wall material
+/// (material 1), held by fixed particles of that material on the lattice sites behind it
+/// (within 1.5 spacings, up to three layers out, added where the wall is thinner). Everything
+/// the blood touches apart from the probes stays rigid dummy particles: fixed particles of a
+/// solid do not mirror the blood's pressure as dummy particles do, and the blood went through
+/// a whole wall of them (blow-up at t = 0.27 s) and through a patch of them around a probe
+/// (t = 0.25 s). A probe held only within its own layer has no stiffness across the wall (a
+/// membrane without tension): the blood pushed one out at t = 0.09 s. Probes within two
+/// spacings of a cap are skipped (an adult solid touching a killer would start dying).
 fn make_elastic(cfg: &Config, g: &Geometry, inits: &mut Vec<ParticleInit<3>>) {
     let dx = cfg.dx;
     let near_cap =
@@ -575,18 +575,16 @@ fn make_elastic(cfg: &Config, g: &Geometry, inits: &mut Vec<ParticleInit<3>>) {
             .min_by(|&a, &b| (inits[a].pos - x).norm().total_cmp(&(inits[b].pos - x).norm()));
         let Some(probe) = probe else { continue };
         let centre = inits[probe].pos;
-        // The patch: lattice sites within 1.5 spacings, outside the lumen, up to three layers.
+        let depth = g.signed_distance(&centre);
+        inits[probe] = solid(centre).with_fixed(false).with_group(PROBE_GROUP + n as u32);
         for offset in lattice(Vector::<3>::repeat(-2.5 * dx), Vector::<3>::repeat(2.5 * dx), dx) {
             let site = centre + offset;
             let sd = g.signed_distance(&site);
-            if (site - centre).norm() > 1.5 * dx || !(0.0..LAYERS * dx).contains(&sd) {
+            if offset.norm() > 1.5 * dx || sd < depth + 0.5 * dx || sd >= LAYERS * dx {
                 continue;
             }
             match inits.iter().position(|p| (p.pos - site).norm() < 0.1 * dx) {
-                Some(k) if inits[k].status == LifeStatus::Wall => {
-                    let group = if k == probe { PROBE_GROUP + n as u32 } else { 0 };
-                    inits[k] = solid(site).with_fixed(k != probe).with_group(group);
-                }
+                Some(k) if inits[k].status == LifeStatus::Wall => inits[k] = solid(site),
                 Some(_) => {}
                 None => inits.push(solid(site)),
             }
