@@ -182,8 +182,20 @@ fn elastic_wall_has_free_probes_and_the_wall_wave_speed_sets_the_step() {
     for &i in &free {
         let k = (p.group()[i] - carotid::PROBE_GROUP) as usize;
         let d = (p.pos()[i] - g.wall_probes[k].1).norm();
-        assert!(d < 1.5 * cfg.dx && g.signed_distance(&p.pos()[i]) < cfg.dx, "probe {k} {d} mm off its point");
+        let depth = g.signed_distance(&p.pos()[i]);
+        // Behind the first wall layer, which stays whole.
+        assert!(
+            d < 2.5 * cfg.dx && depth >= cfg.dx && depth < 2.0 * cfg.dx,
+            "probe {k}: {d} mm off its point, {depth} mm deep"
+        );
     }
+    let first_layer = |s: &sphkit::Simulation<3, sphkit_kernels::QuinticSpline>| {
+        let p = s.particles();
+        p.alive_indices()
+            .filter(|&i| p.status()[i] == LifeStatus::Wall && g.signed_distance(&p.pos()[i]) < cfg.dx)
+            .count()
+    };
+    assert_eq!(first_layer(&sim), first_layer(&rigid), "the first wall layer, which the blood touches, stays whole");
     // The wall's P-wave speed, sqrt((K + 4G/3)/ρ) = 75 m/s, against the blood's 4.4 m/s.
     let (e, nu) = (carotid::WALL_E, carotid::WALL_NU);
     let m = e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));

@@ -552,41 +552,49 @@ pub fn build_in(
     Ok((builder.build()?, stats, g))
 }
 
-/// Frees the first-layer wall particle at each wall probe and makes it the wall material
-/// (material 1), held by fixed particles of that material on the lattice sites behind it
-/// (within 1.5 spacings, up to three layers out, added where the wall is thinner). Everything
-/// the blood touches apart from the probes stays rigid dummy particles: fixed particles of a
-/// solid do not mirror the blood's pressure as dummy particles do, and the blood went through
-/// a whole wall of them (blow-up at t = 0.27 s) and through a patch of them around a probe
-/// (t = 0.25 s). A probe held only within its own layer has no stiffness across the wall (a
-/// membrane without tension): the blood pushed one out at t = 0.09 s. Probes within two
-/// spacings of a cap are skipped (an adult solid touching a killer would start dying).
+/// Puts a free particle of the wall material (material 1) at each wall probe, one layer into
+/// the wall behind the first, intact layer of dummy particles, and holds it with fixed
+/// particles of that material on the lattice sites around and behind it (within 1.5 spacings,
+/// out to three layers; added where the wall is thinner). The probe feels the blood through
+/// the kernel, across the first layer. Every site the blood touches stays a rigid dummy
+/// particle: fixed particles of a solid do not mirror the blood's pressure as dummy particles
+/// do, and the blood went through a whole wall of them (blow-up at t = 0.27 s), through a
+/// patch of them around a probe (0.25 s) and past a probe alone in a single layer (0.20 s).
+/// A probe held only within its own layer has no stiffness across the wall (a membrane
+/// without tension): the blood pushed one out at 0.09 s. Probes within two spacings of a cap
+/// are skipped (an adult solid touching a killer would start dying).
 fn make_elastic(cfg: &Config, g: &Geometry, inits: &mut Vec<ParticleInit<3>>) {
     let dx = cfg.dx;
     let near_cap =
         |x: &Vector<3>| std::iter::once(&g.inlet).chain(&g.outlets).any(|o| (x - o.centre).dot(&o.normal) > -2.0 * dx);
     let solid =
         |x: Vector<3>| ParticleInit::new(x, WALL_RHO * dx.powi(3), WALL_RHO, dx).with_material(1).with_fixed(true);
+    let Some(anchor) = inits.iter().find(|p| p.status == LifeStatus::Wall).map(|p| p.pos) else { return };
+    let snap = |y: Vector<3>| anchor + (y - anchor).map(|c| (c / dx).round() * dx);
     for (n, (_, x)) in g.wall_probes.iter().enumerate() {
-        let probe = (0..inits.len())
-            .filter(|&k| {
-                inits[k].status == LifeStatus::Wall && !near_cap(&inits[k].pos) && g.signed_distance(&inits[k].pos) < dx
-            })
-            .min_by(|&a, &b| (inits[a].pos - x).norm().total_cmp(&(inits[b].pos - x).norm()));
-        let Some(probe) = probe else { continue };
-        let centre = inits[probe].pos;
-        let depth = g.signed_distance(&centre);
-        inits[probe] = solid(centre).with_fixed(false).with_group(PROBE_GROUP + n as u32);
+        // The second-layer site nearest the probe point.
+        let around = snap(*x);
+        let probe = lattice(Vector::<3>::repeat(-3.5 * dx), Vector::<3>::repeat(3.5 * dx), dx)
+            .into_iter()
+            .map(|o| around + o)
+            .filter(|y| (dx..2.0 * dx).contains(&g.signed_distance(y)) && !near_cap(y))
+            .min_by(|a, b| (a - x).norm().total_cmp(&(b - x).norm()));
+        let Some(centre) = probe else { continue };
         for offset in lattice(Vector::<3>::repeat(-2.5 * dx), Vector::<3>::repeat(2.5 * dx), dx) {
             let site = centre + offset;
             let sd = g.signed_distance(&site);
-            if offset.norm() > 1.5 * dx || sd < depth + 0.5 * dx || sd >= LAYERS * dx {
+            if offset.norm() > 1.5 * dx || sd < dx || sd >= LAYERS * dx {
                 continue;
             }
+            let init = if offset.norm() < 0.1 * dx {
+                solid(site).with_fixed(false).with_group(PROBE_GROUP + n as u32)
+            } else {
+                solid(site)
+            };
             match inits.iter().position(|p| (p.pos - site).norm() < 0.1 * dx) {
-                Some(k) if inits[k].status == LifeStatus::Wall => inits[k] = solid(site),
+                Some(k) if inits[k].status == LifeStatus::Wall => inits[k] = init,
                 Some(_) => {}
-                None => inits.push(solid(site)),
+                None => inits.push(init),
             }
         }
     }
