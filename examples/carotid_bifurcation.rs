@@ -8,8 +8,9 @@
 //! systole (paper Fig. 20), pressure at the bifurcation apex over the beat (Fig. 25), flow rate
 //! through each outlet, the ICA:ECA split, and the blood pressure beside five wall probes
 //! (apex, CCA, bulb, ICA, ECA). Walls are rigid, three layers of dummy particles, by default;
-//! `--wall-layers 1 --elastic-wall` gives the paper's wall: one fixed layer with a free particle
-//! of the wall material at each probe (the wall's P-wave speed cuts the time step 16-fold). Pressures are relative to the outlets'. `--stl` takes the vessel from
+//! `--wall-layers 1` gives the paper's single fixed layer; `--elastic-wall` adds a free particle
+//! of the wall material at each probe (experimental: it blows up at t ≈ 0.18 s; the wall's
+//! P-wave speed cuts the time step 16-fold). Pressures are relative to the outlets'. `--stl` takes the vessel from
 //! a surface mesh. Exits non-zero if fluid leaks through the wall or an outlet carries no flow.
 //!
 //! ```text
@@ -58,8 +59,10 @@ struct Args {
     #[arg(long, default_value_t = 3)]
     wall_layers: usize,
     /// The paper's free wall probes: a free particle of the wall material (E = 3.61e5 Pa,
-    /// ν = 0.49) at each wall probe, held by fixed particles of that material around it. Its
-    /// P-wave speed (75 m/s) makes the time step about 16 times smaller than with rigid walls.
+    /// ν = 0.49) at each wall probe, one layer into the wall, held by fixed particles of that
+    /// material. Its P-wave speed (75 m/s) makes the time step about 16 times smaller.
+    /// Experimental: with `--wall-layers 1` the run blows up at t ≈ 0.18 s (blood compressed
+    /// beside the CCA probe).
     #[arg(long)]
     elastic_wall: bool,
     /// Take the vessel from STL instead: one ASCII file with `solid` blocks named `wall…`,
@@ -104,6 +107,11 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     }
     cfg.wall_layers = args.wall_layers;
     cfg.elastic_wall = args.elastic_wall;
+    if cfg.elastic_wall {
+        println!(
+            "  warning: --elastic-wall is experimental; with one wall layer the run blows up at t ≈ 0.18 s beside the CCA probe"
+        );
+    }
     if let Some(path) = &args.write_stl {
         let mesh = carotid::Geometry::idealised().to_mesh(0.5)?;
         mesh.write_stl(path)?;

@@ -535,11 +535,20 @@ pub fn build_in(
         lc = lc.outlet(k as u32 + 1, Outlet::new(name));
     }
     let stats = lc.stats();
+    // Shepard every 20 steps of the blood's own time step, as in the straight pipe filled from
+    // empty (lifecycle_3d): without it the fluid piles up behind the inlet. Counted in time,
+    // not steps: the wall material's P-wave speed makes the step 16 times smaller, and
+    // re-initialising 16 times as often thinned the free surface of the filling blood into
+    // tension (a dummy wall particle at rho/rho0 = 0.498 by t = 0.14 s).
+    let speeds = if cfg.elastic_wall {
+        let m = WALL_E * (1.0 - WALL_NU) / ((1.0 + WALL_NU) * (1.0 - 2.0 * WALL_NU));
+        ((m / WALL_RHO).sqrt() + 1.5 * PEAK) / (C0 + 1.5 * PEAK)
+    } else {
+        1.0
+    };
     let params = SolverParams {
         wall_repulsion: Some(sphkit::WallRepulsion { strength: PEAK * PEAK, cutoff: 1.0 }),
-        // As in the straight pipe filled from empty (lifecycle_3d): without it the fluid piles
-        // up behind the inlet.
-        shepard_every: 20,
+        shepard_every: (20.0 * speeds).round() as u64,
         ..Default::default()
     };
     let mut builder = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
