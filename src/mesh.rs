@@ -119,9 +119,7 @@ impl TriMesh {
     /// Reads an STL file, ASCII or binary. ASCII `solid` blocks become patches named after the
     /// block (merged by name); a binary file is one patch named after the file's stem.
     pub fn read_stl(path: &Path) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|e| input_error(&path.display().to_string(), e.to_string()))?;
-        let stem = path.file_stem().map_or("surface".to_string(), |s| s.to_string_lossy().into_owned());
-        Self::new(parse_stl(&bytes, &path.display().to_string(), &stem)?)
+        Self::read_stl_files(&[path])
     }
 
     /// Reads several STL files into one mesh (for example one binary file per patch).

@@ -72,14 +72,17 @@ fn wall_encloses_the_lumen_and_blood_stays_inside() {
     sim.run_until(0.06).unwrap();
     let p = sim.particles();
     let fluid = p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult).count();
-    let leaked = p
-        .alive_indices()
-        .filter(|&i| p.status()[i] == LifeStatus::Adult && g.signed_distance(&p.pos()[i]) > cfg.dx)
-        .count();
+    let leaked = outside_lumen(&sim, &g, cfg.dx);
     let born = stats.lock().unwrap().inlets[0].total_count;
     println!("after 0.06 s: {born} births, {fluid} adults, {leaked} outside the lumen");
     assert!(born > 100 && fluid > 100, "no blood entered: {born} births");
     assert_eq!(leaked, 0, "{leaked} particles left the lumen through the wall");
+}
+
+/// Adults more than `dx` outside the lumen: blood that got through the wall.
+fn outside_lumen(sim: &sphkit::Simulation<3, sphkit_kernels::QuinticSpline>, g: &carotid::Geometry, dx: f64) -> usize {
+    let p = sim.particles();
+    p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult && g.signed_distance(&p.pos()[i]) > dx).count()
 }
 
 /// Particles per life status.
@@ -136,11 +139,7 @@ fn stl_round_trip_gives_the_same_vessel() {
         assert!((*n as f64 - *m as f64).abs() <= 0.03 * *m as f64 + 2.0, "{s:?}: {n} from the mesh, {m} idealised");
     }
     sim.run_until(0.02).unwrap();
-    let p = sim.particles();
-    let leaked = p
-        .alive_indices()
-        .filter(|&i| p.status()[i] == LifeStatus::Adult && g.signed_distance(&p.pos()[i]) > cfg.dx)
-        .count();
+    let leaked = outside_lumen(&sim, &g, cfg.dx);
     let born = stats.lock().unwrap().inlets[0].total_count;
     assert!(born > 20 && leaked == 0, "{born} births, {leaked} outside the lumen");
 }
@@ -240,11 +239,7 @@ fn single_wall_layer_holds_the_blood() {
     let (n1, n3) = (sim.particles().count_status(LifeStatus::Wall), thick.particles().count_status(LifeStatus::Wall));
     assert!(n1 * 5 < n3 * 2, "one layer {n1} against three {n3} wall particles");
     sim.run_until(0.06).unwrap();
-    let p = sim.particles();
-    let leaked = p
-        .alive_indices()
-        .filter(|&i| p.status()[i] == LifeStatus::Adult && g.signed_distance(&p.pos()[i]) > cfg.dx)
-        .count();
+    let leaked = outside_lumen(&sim, &g, cfg.dx);
     let born = stats.lock().unwrap().inlets[0].total_count;
     println!("one layer ({n1} wall particles) after 0.06 s: {born} births, {leaked} outside the lumen");
     assert!(born > 100 && leaked == 0, "{born} births, {leaked} outside the lumen");
