@@ -5,8 +5,11 @@
 //! exceeds 5 % of the peak centreline velocity. A background pressure, also held at the outlet,
 //! keeps the pressure positive while the flow decelerates (see `cases/womersley.rs`).
 //!
+//! `--pipe`: the same in a 3D pipe of diameter 1 (Bessel-function profile), 10 across, α = 4.7
+//! only by default; experimental: it does not meet the 5 % bound yet.
+//!
 //! ```text
-//! cargo run --release --example womersley [-- --alpha 4.7 --n-across 20]
+//! cargo run --release --example womersley [-- --alpha 4.7 --n-across 20 | --pipe]
 //! ```
 
 #[path = "cases/channel.rs"]
@@ -15,6 +18,8 @@ mod channel;
 mod cli;
 #[path = "cases/figures.rs"]
 mod figures;
+#[path = "cases/pipe.rs"]
+mod pipe;
 #[path = "cases/womersley.rs"]
 mod womersley;
 
@@ -31,12 +36,16 @@ struct Args {
     /// One Womersley number only (default: 4.7 and 1).
     #[arg(long)]
     alpha: Option<f64>,
-    /// Particles across the channel.
-    #[arg(long, default_value_t = 20)]
-    n_across: usize,
-    /// Finer run (40 across, six cycles).
+    /// Particles across the channel or the pipe's diameter (default 20 for the channel, 10 for
+    /// the pipe).
+    #[arg(long)]
+    n_across: Option<usize>,
+    /// Finer run (40 across, six cycles; the pipe 20 across).
     #[arg(long)]
     full: bool,
+    /// A 3D pipe instead of the 2D channel (experimental: 11.5 % of the peak off at 10 across).
+    #[arg(long)]
+    pipe: bool,
     /// Cycles to run; the last is measured. The start-up transient (the pressure field building
     /// up in a channel that starts with the velocity but not the pressure) takes about four:
     /// at α = 1 the error is 4.8 % of the peak after three cycles, 1.7 % after five.
@@ -53,26 +62,39 @@ fn main() {
 }
 
 fn run(args: &Args) -> sphkit::Result<bool> {
-    let alphas = args.alpha.map_or(vec![4.7, 1.0], |a| vec![a]);
+    // The pipe takes about nine minutes per Womersley number at 10 across: α = 4.7 only unless
+    // asked.
+    let alphas = args.alpha.map_or(if args.pipe { vec![4.7] } else { vec![4.7, 1.0] }, |a| vec![a]);
+    if args.pipe {
+        println!(
+            "womersley: the 3D pipe is experimental: at 10 across after five cycles the centreline amplitude is \
+             11.5 % of the peak too large (bound 5 %)"
+        );
+    }
     std::fs::create_dir_all(&args.out).map_err(|e| SphError::Output(format!("{}: {e}", args.out.display())))?;
     let mut errors = Vec::new();
     for &alpha in &alphas {
+        let (shape, default_n, full_n) =
+            if args.pipe { (womersley::Shape::Pipe, 10, 20) } else { (womersley::Shape::Channel, 20, 40) };
         let cfg = womersley::Config {
-            n_across: if args.full { 40 } else { args.n_across },
+            shape,
+            n_across: if args.full { full_n } else { args.n_across.unwrap_or(default_n) },
             alpha,
             cycles: if args.full { 6 } else { args.cycles.max(2) },
         };
+        let w = womersley::analytic_for(shape, alpha)?;
         println!(
-            "womersley: alpha {alpha}, {} across, period {} , Q = {} + {} cos ωt, {} cycles",
+            "womersley: {} alpha {alpha}, {} across, period {}, Q = {:.4} + {:.4} cos ωt, {} cycles",
+            if args.pipe { "pipe" } else { "channel" },
             cfg.n_across,
             womersley::PERIOD,
-            womersley::Q0,
-            womersley::Q1,
+            w.flow_rate(0.25 * womersley::PERIOD),
+            w.flow_rate(0.0) - w.flow_rate(0.25 * womersley::PERIOD),
             cfg.cycles
         );
         let started = std::time::Instant::now();
         let out = womersley::run(&cfg, |_| {})?;
-        let tag = format!("alpha{alpha}");
+        let tag = format!("{}alpha{alpha}", if args.pipe { "pipe_" } else { "" });
         let csv_path = args.out.join(format!("{tag}_profiles.csv"));
         let mut csv =
             std::fs::File::create(&csv_path).map_err(|e| SphError::Output(format!("{}: {e}", csv_path.display())))?;
@@ -94,7 +116,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         figures::lines(
             &fig,
             &format!("Womersley α = {alpha}: SPH (points) and analytic (lines)"),
-            "y (across the channel)",
+            if args.pipe { "r (from the axis)" } else { "y (across the channel)" },
             "u along the channel",
             &exact_ref,
             &sph_ref,
@@ -124,7 +146,8 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let ok = errors.iter().all(|e| e.1 <= 0.05);
     let list: Vec<String> = errors.iter().map(|(a, e)| format!("alpha {a}: {:.2} %", 100.0 * e)).collect();
     println!(
-        "womersley: max profile error {} (reference analytic Womersley, bound 5 % of the peak){}",
+        "womersley: {}max profile error {} (reference analytic Womersley, bound 5 % of the peak){}",
+        if args.pipe { "pipe, " } else { "" },
         list.join(", "),
         if ok { "" } else { ": FAILED" }
     );

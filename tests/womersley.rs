@@ -8,11 +8,15 @@
 
 #[path = "../examples/cases/channel.rs"]
 mod channel;
+#[path = "../examples/cases/pipe.rs"]
+mod pipe;
 #[path = "../examples/cases/womersley.rs"]
 mod womersley;
 
 fn check(alpha: f64, n_across: usize) {
-    let out = womersley::run(&womersley::Config { n_across, alpha, cycles: 4 }, |_| {}).unwrap();
+    let out =
+        womersley::run(&womersley::Config { shape: womersley::Shape::Channel, n_across, alpha, cycles: 4 }, |_| {})
+            .unwrap();
     let amp_err = (out.amplitude.0 - out.amplitude.1).abs() / out.u_peak;
     println!(
         "alpha {alpha}: profile error {:.2} % of the peak, centreline amplitude {:.4} vs {:.4} ({:.2} %)",

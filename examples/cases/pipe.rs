@@ -8,7 +8,7 @@
 
 use sphkit::geometry::lattice;
 use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};
-use sphkit_boundaries::profiles;
+use sphkit_boundaries::profiles::{self, VelocityFn};
 use sphkit_boundaries::{Inlet, Lifecycle, LifecycleStats, Outlet};
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::NewtonianFluid;
@@ -39,6 +39,31 @@ pub fn radius(x: &Vector<3>) -> f64 {
     (x[1] * x[1] + x[2] * x[2]).sqrt()
 }
 
+/// The flow through the pipe: inlet (and initial) velocity, viscosity, sound speed.
+#[derive(Clone)]
+pub struct Flow {
+    /// Velocity at the inlet as a function of position and time; also the initial velocity of
+    /// a pre-filled pipe (at t = 0).
+    pub velocity: VelocityFn<3>,
+    /// Kinematic viscosity.
+    pub nu: f64,
+    /// Sound speed.
+    pub c0: f64,
+    /// Background pressure, also prescribed at the outlet (keeps the pressure positive where
+    /// the flow decelerates).
+    pub background: f64,
+    /// Shepard re-initialisation interval in steps (0: never).
+    pub shepard_every: u64,
+}
+
+impl Flow {
+    /// Steady Poiseuille flow of this module's constants.
+    pub fn steady() -> Result<Self> {
+        let velocity = profiles::parabolic_pipe(Vector::<3>::zeros(), Vector::<3>::new(1.0, 0.0, 0.0), R, U_MAX)?;
+        Ok(Self { velocity, nu: NU, c0: C0, background: 0.0, shepard_every: 20 })
+    }
+}
+
 /// Builds a pipe of `length` with `n_radius` particles per radius, empty or pre-filled with the
 /// steady profile.
 pub fn build(
@@ -46,13 +71,24 @@ pub fn build(
     length: f64,
     empty: bool,
 ) -> Result<(Simulation<3, QuinticSpline>, Arc<Mutex<LifecycleStats>>)> {
+    build_with(n_radius, length, empty, &Flow::steady()?)
+}
+
+/// Builds a pipe of `length` with `n_radius` particles per radius and the given flow, empty or
+/// pre-filled with the flow's velocity at t = 0.
+pub fn build_with(
+    n_radius: usize,
+    length: f64,
+    empty: bool,
+    flow: &Flow,
+) -> Result<(Simulation<3, QuinticSpline>, Arc<Mutex<LifecycleStats>>)> {
     let dx = R / n_radius as f64;
     let (h, rho0) = (dx, 1.0);
     let m = rho0 * dx.powi(3);
     let layers = 3.0 * dx;
     let n_len = (length / dx).round();
     let length = n_len * dx;
-    let velocity = profiles::parabolic_pipe(Vector::<3>::zeros(), Vector::<3>::new(1.0, 0.0, 0.0), R, U_MAX)?;
+    let velocity = flow.velocity.clone();
     let h_m = Lifecycle::<3>::mother_h_for_spacing(dx, dx, 3.0);
     let mut inits = Vec::new();
     let b = R + layers;
@@ -92,7 +128,9 @@ pub fn build(
         let x = Vector::<3>::new(length, ring * a.cos(), ring * a.sin());
         inits.push(ParticleInit::new(x, m, rho0, h_k).with_status(LifeStatus::Killer).with_group(1));
     }
-    let lc = Lifecycle::new().inlet(0, Inlet::new("inlet", velocity, rho0)).outlet(1, Outlet::new("outlet"));
+    let lc = Lifecycle::new()
+        .inlet(0, Inlet::new("inlet", velocity, rho0))
+        .outlet(1, Outlet::new("outlet").with_pressure(flow.background));
     let stats = lc.stats();
     let params = SolverParams {
         wall_repulsion: Some(sphkit::WallRepulsion { strength: U_MAX * U_MAX, cutoff: 1.0 }),
@@ -100,11 +138,11 @@ pub fn build(
         // piles up there (measured: 40 % more particles than lattice sites, a 13 % mass
         // imbalance between inlet and outlet at t = 20); a Shepard re-initialisation every 20
         // steps removes the noise (1.2 % imbalance).
-        shepard_every: 20,
+        shepard_every: flow.shepard_every,
         ..Default::default()
     };
     let sim = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
-        .material(NewtonianFluid::new(rho0, C0, rho0 * NU)?)
+        .material(NewtonianFluid::new(rho0, flow.c0, rho0 * flow.nu)?.with_background_pressure(flow.background)?)
         .boundary(lc)
         .params(params)
         .build()?;
