@@ -43,7 +43,7 @@ struct Args {
     /// Finer run (40 across, six cycles; the pipe 20 across).
     #[arg(long)]
     full: bool,
-    /// A 3D pipe instead of the 2D channel (experimental: 11.5 % of the peak off at 10 across).
+    /// A 3D pipe instead of the 2D channel (experimental: the profiles 8 % of the peak off at 10 across).
     #[arg(long)]
     pipe: bool,
     /// Cycles to run; the last is measured. The start-up transient (the pressure field building
@@ -68,7 +68,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     if args.pipe {
         println!(
             "womersley: the 3D pipe is experimental: at 10 across after five cycles the centreline amplitude is \
-             11.5 % of the peak too large (bound 5 %)"
+             right but the profiles run up to 8 % of the peak fast (bound 5 %)"
         );
     }
     std::fs::create_dir_all(&args.out).map_err(|e| SphError::Output(format!("{}: {e}", args.out.display())))?;

@@ -54,13 +54,15 @@ pub struct Flow {
     pub background: f64,
     /// Shepard re-initialisation interval in steps (0: never).
     pub shepard_every: u64,
+    /// δ-SPH density diffusion and particle shifting.
+    pub regularise: bool,
 }
 
 impl Flow {
     /// Steady Poiseuille flow of this module's constants.
     pub fn steady() -> Result<Self> {
         let velocity = profiles::parabolic_pipe(Vector::<3>::zeros(), Vector::<3>::new(1.0, 0.0, 0.0), R, U_MAX)?;
-        Ok(Self { velocity, nu: NU, c0: C0, background: 0.0, shepard_every: 20 })
+        Ok(Self { velocity, nu: NU, c0: C0, background: 0.0, shepard_every: 20, regularise: false })
     }
 }
 
@@ -141,6 +143,11 @@ pub fn build_with(
         shepard_every: flow.shepard_every,
         ..Default::default()
     };
+    let mut params = params;
+    if flow.regularise {
+        params.density_diffusion = Some(0.1);
+        params.particle_shifting = Some(sphkit::ParticleShifting::default());
+    }
     let sim = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
         .material(NewtonianFluid::new(rho0, flow.c0, rho0 * flow.nu)?.with_background_pressure(flow.background)?)
         .boundary(lc)

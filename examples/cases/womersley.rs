@@ -227,7 +227,12 @@ pub fn run(cfg: &Config, on_progress: impl FnMut(f64)) -> Result<Outcome> {
             // No Shepard re-initialisation (the filled pipe of `pipe::build` uses one every 20
             // steps): with it the pipe piled up particles while the flow accelerated and ran
             // 40 % slow (α = 4.7 and 1, 8 across, two cycles); without, 8.5 % at 10 across.
-            let flow = pipe::Flow { velocity, nu, c0, background, shepard_every: 0 };
+            // δ-SPH and particle shifting: at 8 across after three cycles they bring the error
+            // from 13.3 % of the peak to 7.6 %; at 10 across after five the centreline
+            // amplitude from 11.5 % to 0.6 %, but the whole profile then runs 4–8 % of the peak
+            // fast, as the regularised step did, where the shifted particles spread without
+            // their density falling (not measured in the pipe).
+            let flow = pipe::Flow { velocity, nu, c0, background, shepard_every: 0, regularise: true };
             let (mut sim, _) = pipe::build_with(n_radius, length, false, &flow)?;
             let length = (length / dx).round() * dx;
             measure(&mut sim, start, on_progress, |sim| sample_pipe(sim, dx, length, &w))?
