@@ -134,7 +134,7 @@ pub fn build_with(
         .inlet(0, Inlet::new("inlet", velocity, rho0))
         .outlet(1, Outlet::new("outlet").with_pressure(flow.background));
     let stats = lc.stats();
-    let params = SolverParams {
+    let mut params = SolverParams {
         wall_repulsion: Some(sphkit::WallRepulsion { strength: U_MAX * U_MAX, cutoff: 1.0 }),
         // Filling from empty, the continuity density near the inlet grows noisy and the fluid
         // piles up there (measured: 40 % more particles than lattice sites, a 13 % mass
@@ -143,7 +143,6 @@ pub fn build_with(
         shepard_every: flow.shepard_every,
         ..Default::default()
     };
-    let mut params = params;
     if flow.regularise {
         params.density_diffusion = Some(0.1);
         params.particle_shifting = Some(sphkit::ParticleShifting::default());

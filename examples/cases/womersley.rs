@@ -56,11 +56,6 @@ pub struct Config {
     pub cycles: usize,
 }
 
-/// The analytic solution of the case.
-pub fn analytic(alpha: f64) -> Result<Womersley> {
-    analytic_for(Shape::Channel, alpha)
-}
-
 /// Pipe volume flow with the channel's mean centreline velocity (0.75 in Poiseuille flow, twice
 /// the mean velocity in a pipe).
 fn pipe_flows() -> (f64, f64) {
