@@ -10,6 +10,8 @@
 //!
 //! `--re N`: the laminar mode (Gartling 1990 geometry, expansion ratio 2, parabolic inlet at
 //! the step edge), Re = U·2h/ν; exits non-zero if x_r/h is more than 10 % off Erturk's (2008).
+//! It runs the summation scheme (summation density for interior adults, particle shifting,
+//! δ-SPH); `--continuity` and `--regularise` give the continuity-density schemes.
 //!
 //! Figures: velocity along the flow (paper Fig. 10), time-averaged velocity vectors (Fig. 12),
 //! the pressure field relative to the outlet (Fig. 14), the pressure at the step edge over time
@@ -53,9 +55,14 @@ struct Args {
     /// P-wave speed makes the time step ~20 times smaller).
     #[arg(long)]
     elastic_wall: bool,
-    /// δ-SPH and particle shifting in the laminar mode too (always on in the paper's case).
+    /// Laminar mode: δ-SPH and particle shifting on the continuity density (always on in the
+    /// paper's case) instead of the default summation scheme.
     #[arg(long)]
     regularise: bool,
+    /// Laminar mode: the plain continuity density, no shifting (the scheme before the
+    /// summation density; its bubble drifts short in long runs).
+    #[arg(long)]
+    continuity: bool,
     /// Background pressure in units of ρU² (also held at the outlet); default 0 (1 made the
     /// laminar reattachment shorter, not longer).
     #[arg(long)]
@@ -99,6 +106,9 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         cfg.n = n;
     }
     cfg.regularise |= args.regularise;
+    if args.regularise || args.continuity {
+        cfg.summation = false;
+    }
     if let Some(p) = args.background {
         cfg.background = p;
     }
@@ -117,8 +127,15 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     }
     let mut sim = step::build(&cfg)?;
     let wall_kind = if cfg.elastic.is_some() { "elastic steel wall" } else { "rigid walls" };
+    let scheme = if cfg.summation {
+        "summation density in the interior, shifting, δ-SPH"
+    } else if cfg.regularise {
+        "continuity density, shifting, δ-SPH"
+    } else {
+        "continuity density"
+    };
     println!(
-        "backward_facing_step: Re {}, {} particles ({} per step height), {wall_kind}, downstream length {} h, ν = {:.2e}, c0 = {}, dt = {:.3e}, t_end = {} h/U (average from {})",
+        "backward_facing_step: Re {}, {} particles ({} per step height), {wall_kind}, {scheme}, downstream length {} h, ν = {:.2e}, c0 = {}, dt = {:.3e}, t_end = {} h/U (average from {})",
         cfg.re,
         sim.particles().len(),
         cfg.n,

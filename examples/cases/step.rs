@@ -103,6 +103,13 @@ pub struct Config {
     /// δ-SPH density diffusion and particle shifting (and, at high Re, a little artificial
     /// viscosity) against the particle noise of a WCSPH shear layer.
     pub regularise: bool,
+    /// The laminar scheme that keeps density and particle volume together: δ-SPH, particle
+    /// shifting without its anti-clumping term, and the summation density for interior adults
+    /// ([`SolverParams::summation_density`]). Plain continuity density drifts: unshifted, the
+    /// disordered particles carry too much drag (the Re 100 bubble shrinks to 2.4 h over
+    /// 24–48 h/U, the Re 400 one stops at 4.3 h); shifted, the channel loses particles at
+    /// ρ = 1 (2327 → 2259 adults in 24 h/U) and its flow runs 5 % fast.
+    pub summation: bool,
     /// Background pressure (units ρU²), also held at the outlet, to keep the pressure positive
     /// behind the step. Off by default: it did not help here (Re 100: x_r/h 2.445 with 1 ρU²
     /// against 2.674 without; Re 400 with `regularise`: 6.401 against 6.547).
@@ -127,6 +134,7 @@ impl Config {
             profile: Profile::Parabolic,
             elastic: None,
             regularise: false,
+            summation: true,
             background: 0.0,
             t_end: 2.0 * length,
             t_average: length,
@@ -144,6 +152,7 @@ impl Config {
             profile: Profile::Uniform,
             elastic: None,
             regularise: true,
+            summation: false,
             background: 0.0,
             t_end: 40.0,
             t_average: 20.0,
@@ -306,7 +315,20 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
         // viscosity of its own. δ-SPH density diffusion and particle shifting keep the pressure
         // and the particle distribution smooth.
         params.density_diffusion = Some(0.1);
-        params.particle_shifting = Some(sphkit::ParticleShifting::default());
+        params.particle_shifting = Some(sphkit::ParticleShifting {
+            r: std::env::var("SHR").map(|s| s.parse().unwrap()).unwrap_or(0.2),
+            ..Default::default()
+        });
+        if std::env::var("NOLJ").is_ok() {
+            params.wall_repulsion = None;
+        }
+    }
+    if cfg.summation {
+        params.density_diffusion = Some(0.1);
+        // The anti-clumping repulsion is left out: with the summation density it scrambled
+        // the Re 400 flow (centreline 1.1 against 0.75, no bubble left after 24 h/U).
+        params.particle_shifting = Some(sphkit::ParticleShifting { r: 0.0, ..Default::default() });
+        params.summation_density = true;
     }
     if cfg.is_paper() {
         // At Re = 5000 the physical viscosity no longer damps what is left of that noise.

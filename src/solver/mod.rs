@@ -4,6 +4,8 @@
 //!
 //! * continuity: `dρ_i/dt = Σ m_j (v_i − v_j)·∇_i W_ij` (+ δ-SPH diffusion
 //!   `δ h̄ c0 Σ 2 (ρ_j − ρ_i) (x_j − x_i)·∇_i W_ij / (r² + 0.01h̄²) · m_j/ρ_j`, fluid pairs only);
+//!   optionally replaced for interior fluid adults by the summation density `Σ m_j W_ij`
+//!   ([`SolverParams::summation_density`]);
 //! * momentum: `dv_i/dt = Σ m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij I)·∇_i W_ij + F_visc + g` with
 //!   `σ = −pI + S` (Eqs. 4 and 9 of the reference paper) and the Monaghan term `Π_ij` if enabled;
 //! * laminar viscosity, when a material gives [`Material::pairwise_viscosity`]: the Morris, Fox &
@@ -481,6 +483,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         if self.params.shepard_every > 0 && (self.step + 1).is_multiple_of(self.params.shepard_every) {
             self.shepard_density();
         }
+        if self.params.summation_density {
+            self.summation_density();
+        }
         self.forces();
         self.kick(0.5 * dt);
         self.prescribe();
@@ -563,6 +568,37 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let filtered = &*shifts;
         let f = self.particles.fields();
         f.rho.par_iter_mut().enumerate().for_each(|(i, r)| *r = filtered[i].0);
+    }
+
+    fn summation_density(&mut self) {
+        let kernel = &self.kernel;
+        let pb = self.periodic;
+        let nl = &self.neighbours;
+        let sums = &mut self.wall_scratch;
+        let p = &self.particles;
+        let (pos, rho, mass, h, status, alive) = (p.pos(), p.rho(), p.mass(), p.h(), p.status(), p.alive());
+        let (mat, material) = (&self.mat, p.material());
+        sums.resize(p.len(), (0.0, 0.0));
+        sums.par_iter_mut().enumerate().for_each(|(i, out)| {
+            *out = (rho[i], 0.0);
+            if !alive[i] || status[i] != LifeStatus::Adult || mat[material[i]].has_state {
+                return;
+            }
+            // A gather sum with the particle's own h. Wall particles count: their lattice
+            // continues the fluid's, so a support cut by a wall is still complete.
+            let mut sum = mass[i] * kernel.w(0.0, h[i]);
+            for &j in nl.of(i) {
+                let j = j as usize;
+                if !matches!(status[j], LifeStatus::Adult | LifeStatus::Wall) || mat[material[j]].has_state {
+                    return;
+                }
+                sum += mass[j] * kernel.w(pb.min_image(pos[i] - pos[j]).norm(), h[i]);
+            }
+            out.0 = sum;
+        });
+        let sums = &*sums;
+        let f = self.particles.fields();
+        f.rho.par_iter_mut().enumerate().for_each(|(i, r)| *r = sums[i].0);
     }
 
     fn shift_particles(&mut self, s: ParticleShifting, dt: f64) {

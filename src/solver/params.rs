@@ -94,7 +94,7 @@ pub struct HourglassControl {
 ///
 /// Defaults: no body force, CFL 0.25, viscous number 0.125, force number 0.25, no cap on dt,
 /// no artificial viscosity, no artificial stress, no hourglass control, no density diffusion, no particle shifting, no wall repulsion, no
-/// Shepard re-initialisation, no gradient correction, density band [0.5, 2] ρ0, sort every 25 steps.
+/// Shepard re-initialisation, continuity density everywhere, no gradient correction, density band [0.5, 2] ρ0, sort every 25 steps.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SolverParams<const D: usize> {
     /// Body force per unit mass (gravity, a driving pressure gradient).
@@ -132,6 +132,16 @@ pub struct SolverParams<const D: usize> {
     /// removes the density noise the continuity equation accumulates when particles are born,
     /// deleted, or fill an empty vessel.
     pub shepard_every: u64,
+    /// Give interior fluid adults the summation density `ρ_i = Σ_j m_j W(|x_i − x_j|, h_i)`
+    /// (itself included, over fluid and wall neighbours) after every neighbour search, in place
+    /// of the continuity density (as the transport-velocity formulation of Adami, Hu & Adams
+    /// 2013 does): the density then measures the particle volume, which the continuity equation
+    /// does not see once particle shifting moves particles (a shifted open channel spread to
+    /// 0.93–0.97 of the lattice at ρ = 1, and its flow ran 5 % fast). Adults with a mother,
+    /// new-born, dying, killer or solid neighbour keep the continuity density: at inlets and
+    /// outlets the support is irregular or truncated (the gap a new-born leaves behind it, the
+    /// end of the outflow), and a solid's density carries its strain.
+    pub summation_density: bool,
     /// Sane band for `ρ/ρ0`: a particle outside it stops the run with [`SphError::BlowUp`].
     pub density_band: (f64, f64),
     /// Sort the particle store by cell every this many steps (0: never).
@@ -153,6 +163,7 @@ impl<const D: usize> Default for SolverParams<D> {
             particle_shifting: None,
             wall_repulsion: None,
             shepard_every: 0,
+            summation_density: false,
             gradient_correction: false,
             density_band: (0.5, 2.0),
             sort_every: 25,
