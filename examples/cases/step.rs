@@ -315,13 +315,7 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
         // viscosity of its own. δ-SPH density diffusion and particle shifting keep the pressure
         // and the particle distribution smooth.
         params.density_diffusion = Some(0.1);
-        params.particle_shifting = Some(sphkit::ParticleShifting {
-            r: std::env::var("SHR").map(|s| s.parse().unwrap()).unwrap_or(0.2),
-            ..Default::default()
-        });
-        if std::env::var("NOLJ").is_ok() {
-            params.wall_repulsion = None;
-        }
+        params.particle_shifting = Some(sphkit::ParticleShifting::default());
     }
     if cfg.summation {
         params.density_diffusion = Some(0.1);
