@@ -110,10 +110,15 @@ pub struct Config {
     /// 24–48 h/U, the Re 400 one stops at 4.3 h); shifted, the channel loses particles at
     /// ρ = 1 (2327 → 2259 adults in 24 h/U) and its flow runs 5 % fast.
     pub summation: bool,
+    /// Particle shifting of the summation scheme (default: without the anti-clumping term).
+    pub shifting: sphkit::ParticleShifting,
     /// Background pressure (units ρU²), also held at the outlet, to keep the pressure positive
     /// behind the step. Off by default: it did not help here (Re 100: x_r/h 2.445 with 1 ρU²
     /// against 2.674 without; Re 400 with `regularise`: 6.401 against 6.547).
     pub background: f64,
+    /// Sound speed over the mean inlet velocity: 15 by default (ten times the laminar
+    /// centreline velocity; Mach 0.1 also for the faster jet over the recirculation at high Re).
+    pub sound: f64,
     /// Simulated time in units of h/U.
     pub t_end: f64,
     /// Start of the time average of the near-wall velocity.
@@ -135,7 +140,9 @@ impl Config {
             elastic: None,
             regularise: false,
             summation: true,
+            shifting: sphkit::ParticleShifting { r: 0.0, ..Default::default() },
             background: 0.0,
+            sound: 15.0,
             t_end: 2.0 * length,
             t_average: length,
         }
@@ -153,7 +160,9 @@ impl Config {
             elastic: None,
             regularise: true,
             summation: false,
+            shifting: sphkit::ParticleShifting { r: 0.0, ..Default::default() },
             background: 0.0,
+            sound: 15.0,
             t_end: 40.0,
             t_average: 20.0,
         }
@@ -183,10 +192,9 @@ impl Config {
         }
     }
 
-    /// Sound speed: fifteen times the mean inlet velocity (ten times the laminar centreline
-    /// velocity; Mach 0.1 also for the faster jet over the recirculation at high Re).
+    /// Sound speed: `sound` times the mean inlet velocity.
     pub fn c0(&self) -> f64 {
-        15.0 * U_MEAN
+        self.sound * U_MEAN
     }
 
     /// Inlet velocity over `1 < y < top`.
@@ -321,7 +329,7 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
         params.density_diffusion = Some(0.1);
         // The anti-clumping repulsion is left out: with the summation density it scrambled
         // the Re 400 flow (centreline 1.1 against 0.75, no bubble left after 24 h/U).
-        params.particle_shifting = Some(sphkit::ParticleShifting { r: 0.0, ..Default::default() });
+        params.particle_shifting = Some(cfg.shifting);
         params.summation_density = true;
     }
     if cfg.is_paper() {

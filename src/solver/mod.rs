@@ -89,6 +89,8 @@ pub struct Simulation<const D: usize, K: Kernel<D>> {
     timings: Timings,
     /// Velocity seen by neighbours: the dummy velocity for walls, the velocity otherwise.
     vel_seen: Vec<Vector<D>>,
+    /// Velocity corrections of a shift, applied after every shift is known.
+    shift_dv: Vec<Vector<D>>,
     /// Extra stress used in the momentum equation.
     tau: Vec<Tensor<D>>,
     /// Wall pressure and density before they are applied.
@@ -232,6 +234,7 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
             dt: 0.0,
             timings: Timings::default(),
             vel_seen: Vec::new(),
+            shift_dv: Vec::new(),
             tau: Vec::new(),
             wall_scratch: Vec::new(),
             art_stress: Vec::new(),
@@ -606,18 +609,21 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let pb = self.periodic;
         let nl = &self.neighbours;
         let shifts = &mut self.vel_seen;
+        let dvs = &mut self.shift_dv;
         let p = &self.particles;
         let (pos, vel, rho, mass, h, status, alive, fixed) =
             (p.pos(), p.vel(), p.rho(), p.mass(), p.h(), p.status(), p.alive(), p.fixed());
         let (mat, material) = (&self.mat, p.material());
         shifts.resize(p.len(), Vector::zeros());
+        dvs.resize(p.len(), Vector::zeros());
         let u_max = (0..p.len())
             .into_par_iter()
             .filter(|&i| alive[i] && !fixed[i] && status[i].is_integrated())
             .map(|i| vel[i].norm())
             .reduce(|| 0.0, f64::max);
-        shifts.par_iter_mut().enumerate().for_each(|(i, dr)| {
+        shifts.par_iter_mut().zip(dvs.par_iter_mut()).enumerate().for_each(|(i, (dr, dv))| {
             *dr = Vector::zeros();
+            *dv = Vector::zeros();
             // Fluids only: a shifted solid particle would carry its stress to a place it was
             // never strained to.
             if !alive[i] || fixed[i] || status[i] != LifeStatus::Adult || mat[material[i]].has_state {
@@ -626,6 +632,8 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             let dx = (mass[i] / rho[i]).powf(1.0 / D as f64);
             let w_ref = kernel.w(dx, h[i]);
             let mut grad_c = Vector::<D>::zeros();
+            let (mut l, mut mm) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
+            let mut interior = true;
             for &j in nl.of(i) {
                 let j = j as usize;
                 if status[j].is_marker() {
@@ -636,7 +644,17 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 let hb = 0.5 * (h[i] + h[j]);
                 let w = kernel.w(d, hb);
                 let clump = 1.0 + s.r * (w / w_ref).powi(s.n);
-                grad_c += kernel.grad_w(&r, d, hb) * (clump * mass[j] / rho[j]);
+                let gw = kernel.grad_w(&r, d, hb);
+                let v = mass[j] / rho[j];
+                grad_c += gw * (clump * v);
+                if s.correct_velocity {
+                    // Interior particles only: wall dummies carry a mirrored velocity meant for
+                    // the viscous term, and a gradient from a truncated support (corners, open
+                    // ends) kicked particles at the step edge until the flow blew up.
+                    interior &= status[j] == LifeStatus::Adult && !mat[material[j]].has_state;
+                    l += (vel[j] - vel[i]) * gw.transpose() * v;
+                    mm -= r * gw.transpose() * v;
+                }
             }
             let mut d = grad_c * (-s.a * h[i] * u_max * dt);
             let cap = s.max_shift * h[i];
@@ -644,10 +662,16 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 d *= cap / d.norm();
             }
             *dr = d;
+            if s.correct_velocity && interior {
+                *dv = mm.try_inverse().map_or(Vector::zeros(), |inv| l * inv * d);
+            }
         });
-        let shifts = &*shifts;
+        let (shifts, dvs) = (&*shifts, &*dvs);
         let f = self.particles.fields();
         f.pos.par_iter_mut().enumerate().for_each(|(i, x)| *x = pb.wrap(*x + shifts[i]));
+        if s.correct_velocity {
+            f.vel.par_iter_mut().zip(dvs.par_iter()).for_each(|(v, dv)| *v += dv);
+        }
     }
 
     fn compute_dt(&self) -> f64 {

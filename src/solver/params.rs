@@ -31,11 +31,20 @@ pub struct ParticleShifting {
     pub n: i32,
     /// Cap on |δr| per step, in units of h (keeps neighbour lists valid).
     pub max_shift: f64,
+    /// Carry the velocity along with the shift, `v_i += (∇v)_i δr_i` (Xu, Stansby & Laurence
+    /// 2009; Lind et al. 2012), with the first-order corrected SPH gradient. A shifted particle
+    /// otherwise keeps a velocity that belongs a little way off: across a shear layer that
+    /// mixes momentum like a viscosity of its own. Only particles whose neighbours are all
+    /// fluid adults are corrected: wall dummies carry a mirrored velocity meant for the viscous
+    /// term, and one-sided gradients at the laminar step's edge kicked particles until the
+    /// flow blew up (t = 4 h/U at Re 400).
+    #[serde(default)]
+    pub correct_velocity: bool,
 }
 
 impl Default for ParticleShifting {
     fn default() -> Self {
-        Self { a: 4.0, r: 0.2, n: 4, max_shift: 0.05 }
+        Self { a: 4.0, r: 0.2, n: 4, max_shift: 0.05, correct_velocity: false }
     }
 }
 
