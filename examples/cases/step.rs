@@ -170,7 +170,7 @@ impl Config {
 
     /// Whether this is the paper's high-Reynolds set-up (Re defined on H, not on 2h).
     pub fn is_paper(&self) -> bool {
-        self.geometry.upstream > 0.0
+        matches!(self.profile, Profile::Uniform)
     }
 
     /// Particle spacing.
