@@ -34,9 +34,9 @@ fn velocity_misfit(correct_velocity: bool) -> (f64, f64) {
         .params(SolverParams { particle_shifting: Some(shifting), ..Default::default() })
         .build()
         .unwrap();
-    let before: Vec<(u64, Vector<2>)> =
-        sim.particles().alive_indices().map(|i| (sim.particles().id()[i], sim.particles().pos()[i])).collect();
-    let before: std::collections::HashMap<u64, Vector<2>> = before.into_iter().collect();
+    let p = sim.particles();
+    let before: std::collections::HashMap<u64, Vector<2>> =
+        p.alive_indices().map(|i| (p.id()[i], p.pos()[i])).collect();
     // The shift scales with dt, the pressure that the disorder builds with dt².
     let dt = 1e-4;
     sim.step_with(dt).unwrap();
