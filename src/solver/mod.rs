@@ -91,6 +91,8 @@ pub struct Simulation<const D: usize, K: Kernel<D>> {
     vel_seen: Vec<Vector<D>>,
     /// Velocity corrections of a shift, applied after every shift is known.
     shift_dv: Vec<Vector<D>>,
+    /// Velocity a solid particle shows its fluid neighbours: mirrored for no-slip, as a wall's.
+    solid_seen: Vec<Vector<D>>,
     /// Extra stress used in the momentum equation.
     tau: Vec<Tensor<D>>,
     /// Wall pressure and density before they are applied.
@@ -235,6 +237,7 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
             timings: Timings::default(),
             vel_seen: Vec::new(),
             shift_dv: Vec::new(),
+            solid_seen: Vec::new(),
             tau: Vec::new(),
             wall_scratch: Vec::new(),
             art_stress: Vec::new(),

@@ -238,8 +238,11 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     continue;
                 };
                 let (mj, rj) = (mass[j], rho[j]);
-                // Continuity with the neighbour's true velocity (zero for a fixed wall).
-                drho += mj * (vel[i] - vel[j]).dot(&gw);
+                // Continuity with the neighbour's true velocity (zero for a fixed wall); across
+                // materials by the neighbour's volume, so that a fluid beside steel does not
+                // count the wall 7.83 times over.
+                let weight = if material[j] == material[i] { mj } else { ri * mj / rj };
+                drho += weight * (vel[i] - vel[j]).dot(&gw);
                 if let Some(delta) = delta {
                     // Between particles of one material only: across an interface the density
                     // jump is physical (blood against a steel wall: 1 against 7.83), not noise.
@@ -341,6 +344,34 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         });
         let (pr, rho) = (&*f.p, &*f.rho);
         let seen = &*seen;
+
+        // A solid shows the fluid the mirror of the fluid's velocity about its own (no-slip at
+        // the interface, as a wall does). Its true velocity alone let the fluid slip: 40 % of
+        // the centreline speed beside an elastic channel wall against 17 % without slip.
+        let solid_seen = &mut self.solid_seen;
+        solid_seen.resize(n, Vector::zeros());
+        if mat.iter().any(|m| m.has_state) {
+            solid_seen.par_iter_mut().enumerate().for_each(|(i, vs)| {
+                *vs = vel[i];
+                if !alive[i] || !mat[material[i]].has_state || status[i].is_marker() {
+                    return;
+                }
+                let (mut sw, mut sv) = (0.0, Vector::<D>::zeros());
+                for &j in nl.of(i) {
+                    let j = j as usize;
+                    if !status[j].is_fluid_like() || mat[material[j]].has_state {
+                        continue;
+                    }
+                    let w = kernel.w(pb.min_image(pos[i] - pos[j]).norm(), 0.5 * (h[i] + h[j]));
+                    sw += w;
+                    sv += vel[j] * w;
+                }
+                if sw > 0.0 {
+                    *vs = vel[i] * 2.0 - sv / sw;
+                }
+            });
+        }
+        let solid_seen = &*solid_seen;
 
         // Extra stress S of σ = −pI + S where a material has one.
         let tau = &mut self.tau;
@@ -488,7 +519,11 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     }
                 }
                 let (mj, rj) = (mass[j], rho[j]);
-                let vij = vi - seen[j];
+                let vij = match (mi.has_state, mjm.has_state) {
+                    (false, true) if status[i].is_fluid_like() => vi - solid_seen[j],
+                    (true, false) if status[j].is_fluid_like() => solid_seen[i] - seen[j],
+                    _ => vi - seen[j],
+                };
                 let sj = tau[j] / (rj * rj);
                 // Corrected between solid particles only, whose strain rate is made of solid
                 // neighbours alone: the power of the corrected pair force is then their stress
@@ -497,6 +532,16 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     let ti = si - Tensor::<D>::identity() * pi_r;
                     let tj = sj - Tensor::<D>::identity() * (pr[j] / (rj * rj));
                     a += (ti * (bmat[i] * gw) + tj * (bmat[j] * gw)) * mj;
+                } else if mi.has_state != mjm.has_state {
+                    // Across a fluid–solid interface only the fluid's pressure acts, on both
+                    // sides (the traction the solid carries there). The solid's own stress is
+                    // made of solid neighbours alone; set against fluid neighbours that its
+                    // continuity does not see, a tension in it pulled a free wall particle
+                    // into the blood and grew without bound. Volumes, not masses, so that a
+                    // dense solid (steel: 7.83 times the fluid) weighs as the space it fills.
+                    let pf = if mi.has_state { pr[j] } else { pr[i] };
+                    let (vol_i, vol_j) = (mass[i] / ri, mj / rj);
+                    a -= gw * (pf * (vol_i * vol_i + vol_j * vol_j) / mass[i]);
                 } else {
                     a += ((si + sj) * gw - gw * (pi_r + pr[j] / (rj * rj))) * mj;
                 }
