@@ -9,9 +9,10 @@
 //! through each outlet, the ICA:ECA split, and the blood pressure beside five wall probes
 //! (apex, CCA, bulb, ICA, ECA). Walls are rigid, three layers of dummy particles, by default;
 //! `--wall-layers 1` gives the paper's single fixed layer; `--elastic-wall` adds a free particle
-//! of the wall material at each probe (experimental: it blows up at t ≈ 0.18 s; the wall's
-//! P-wave speed cuts the time step 16-fold). Pressures are relative to the outlets'. `--stl` takes the vessel from
-//! a surface mesh. Exits non-zero if fluid leaks through the wall or an outlet carries no flow.
+//! of the wall material at each probe and reports its displacement and stress (the wall's P-wave
+//! speed cuts the time step 16-fold). Pressures are relative to the outlets'. `--stl` takes the
+//! vessel from a surface mesh. Exits non-zero if fluid leaks through the wall or an outlet
+//! carries no flow.
 //!
 //! ```text
 //! cargo run --release --example carotid_bifurcation [-- --full --vtk --out out/carotid]
@@ -60,9 +61,8 @@ struct Args {
     wall_layers: usize,
     /// The paper's free wall probes: a free particle of the wall material (E = 3.61e5 Pa,
     /// ν = 0.49) at each wall probe, one layer into the wall, held by fixed particles of that
-    /// material. Its P-wave speed (75 m/s) makes the time step about 16 times smaller.
-    /// Experimental: with `--wall-layers 1` the run blows up at t ≈ 0.18 s (blood compressed
-    /// beside the CCA probe).
+    /// material. Its P-wave speed (75 m/s) makes the time step about 16 times smaller: with
+    /// `--wall-layers 1`, the paper's set-up, fill and beat take about an hour on 2 cores.
     #[arg(long)]
     elastic_wall: bool,
     /// Take the vessel from STL instead: one ASCII file with `solid` blocks named `wall…`,
@@ -108,9 +108,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     cfg.wall_layers = args.wall_layers;
     cfg.elastic_wall = args.elastic_wall;
     if cfg.elastic_wall {
-        println!(
-            "  warning: --elastic-wall is experimental; with one wall layer the run blows up at t ≈ 0.18 s beside the CCA probe"
-        );
+        println!("  --elastic-wall: the wall's P-wave speed makes the time step about 16 times smaller");
     }
     if let Some(path) = &args.write_stl {
         let mesh = carotid::Geometry::idealised().to_mesh(0.5)?;
