@@ -346,8 +346,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let seen = &*seen;
 
         // A solid shows the fluid the mirror of the fluid's velocity about its own (no-slip at
-        // the interface, as a wall does). Its true velocity alone let the fluid slip: 40 % of
-        // the centreline speed beside an elastic channel wall against 17 % without slip.
+        // the interface, as a wall does). Shown its true velocity alone, the fluid slipped: in
+        // the elastic channel the row next to the wall ran at 0.40 of the centreline speed
+        // (Poiseuille: 0.17).
         let solid_seen = &mut self.solid_seen;
         solid_seen.resize(n, Vector::zeros());
         if mat.iter().any(|m| m.has_state) {
