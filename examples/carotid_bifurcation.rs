@@ -179,11 +179,14 @@ fn run(args: &Args) -> sphkit::Result<bool> {
             x + inward * cfg.dx
         })
         .collect();
-    let probe_slots: Vec<Option<usize>> = {
+    // By id: the store is re-sorted by cell as the run goes, so slots change hands.
+    let probe_ids: Vec<Option<u64>> = {
         let p = sim.particles();
         (0..geo.wall_probes.len())
             .map(|k| {
-                p.alive_indices().find(|&i| p.group()[i] == carotid::PROBE_GROUP + k as u32 && p.material()[i] == 1)
+                p.alive_indices()
+                    .find(|&i| p.group()[i] == carotid::PROBE_GROUP + k as u32 && p.material()[i] == 1)
+                    .map(|i| p.id()[i])
             })
             .collect()
     };
@@ -200,10 +203,14 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         };
         let to_q = |dm: f64| dm / carotid::RHO / cfg.every;
         let p = sim.particles();
-        let fluid = p.alive_indices().filter(|&i| p.status()[i].is_fluid_like()).count();
+        // Blood only: the wall material's particles (`--elastic-wall`) are adults too.
+        let blood = |i: usize| p.material()[i] == 0;
+        let fluid = p.alive_indices().filter(|&i| p.status()[i].is_fluid_like() && blood(i)).count();
         leaked = leaked.max(
             p.alive_indices()
-                .filter(|&i| p.status()[i] == LifeStatus::Adult && geo.signed_distance(&p.pos()[i]) > cfg.dx)
+                .filter(|&i| {
+                    p.status()[i] == LifeStatus::Adult && blood(i) && geo.signed_distance(&p.pos()[i]) > cfg.dx
+                })
                 .count(),
         );
         samples.push(Sample {
@@ -214,9 +221,11 @@ fn run(args: &Args) -> sphkit::Result<bool> {
             fluid,
             probes: probe_points
                 .iter()
-                .zip(&probe_slots)
-                .map(|(x, slot)| {
-                    let solid = slot.map(|i| ((p.pos()[i] - p.init_pos()[i]).norm(), von_mises(&p.stress()[i])));
+                .zip(&probe_ids)
+                .map(|(x, id)| {
+                    let solid = id
+                        .and_then(|id| p.slot_of_id(id))
+                        .map(|i| ((p.pos()[i] - p.init_pos()[i]).norm(), von_mises(&p.stress()[i])));
                     (sim.probe_pressure(x), solid)
                 })
                 .collect(),
