@@ -166,16 +166,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         .wall_probes
         .iter()
         .map(|(name, x)| {
-            let inward = if name == "apex" {
-                geo.apex_inward
-            } else {
-                let e = 0.05 * cfg.dx;
-                -Vector::<3>::from_fn(|k, _| {
-                    let d = Vector::<3>::ith(k, e);
-                    geo.signed_distance(&(x + d)) - geo.signed_distance(&(x - d))
-                })
-                .normalize()
-            };
+            let inward = if name == "apex" { geo.apex_inward } else { -geo.normal(x, 0.05 * cfg.dx) };
             x + inward * cfg.dx
         })
         .collect();

@@ -244,3 +244,69 @@ fn single_wall_layer_holds_the_blood() {
     println!("one layer ({n1} wall particles) after 0.06 s: {born} births, {leaked} outside the lumen");
     assert!(born > 100 && leaked == 0, "{born} births, {leaked} outside the lumen");
 }
+
+#[test]
+fn single_wall_layer_leaves_no_gap() {
+    // The repulsion acts within one spacing of a wall particle; where the single layer is
+    // oblique to the lattice, the sites within a spacing of the wall left gaps between diagonal
+    // neighbours that straight paths out of the lumen crossed 0.84 spacings from every site
+    // (and the rigid single-layer run let blood through at systole). The lattice's shell keeps
+    // every such path within 0.69 spacings of a site.
+    let mut cfg = carotid::Config::new();
+    cfg.wall_layers = 1;
+    let (sim, _, g) = carotid::build(&cfg).unwrap();
+    let dx = cfg.dx;
+    let p = sim.particles();
+    let walls: Vec<Vector<3>> =
+        p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Wall).map(|i| p.pos()[i]).collect();
+    let near_cap =
+        |x: &Vector<3>| std::iter::once(&g.inlet).chain(&g.outlets).any(|o| (x - o.centre).dot(&o.normal) > -3.0 * dx);
+    // A fixed xorshift sequence: the same paths every run.
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut uniform = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (lo, hi) = g.bounds(0.0);
+    let (mut paths, mut widest) = (0, (0.0f64, Vector::<3>::zeros()));
+    while paths < 4000 {
+        let x0 = Vector::<3>::from_fn(|k, _| lo[k] + uniform() * (hi[k] - lo[k]));
+        if !(-0.3 * dx..0.0).contains(&g.signed_distance(&x0)) || near_cap(&x0) {
+            continue;
+        }
+        let n = g.normal(&x0, 0.05 * dx);
+        let tilt = Vector::<3>::from_fn(|_, _| uniform() - 0.5);
+        let dir = (n + tilt * 0.6).normalize();
+        let dir = if dir.dot(&n) > 0.3 { dir } else { n };
+        // Walk out until past the layer; a path that turns back into the lumen (the flow
+        // divider, where the branches' lumens meet) does not count.
+        let (mut y, mut closest) = (x0, f64::INFINITY);
+        let mut out = false;
+        for _ in 0..200 {
+            y += dir * (0.02 * dx);
+            closest = closest.min(walls.iter().map(|w| (w - y).norm()).fold(f64::INFINITY, f64::min));
+            if g.signed_distance(&y) > 1.8 * dx {
+                out = true;
+                break;
+            }
+        }
+        paths += 1;
+        if out && closest > widest.0 {
+            widest = (closest, x0);
+        }
+    }
+    println!(
+        "{} wall particles; the widest path out passes {:.3} dx from the nearest, from {:?}",
+        walls.len(),
+        widest.0 / dx,
+        widest.1
+    );
+    assert!(
+        widest.0 < 0.75 * dx,
+        "a path out of the lumen passes {:.3} dx from every wall particle, from {:?}",
+        widest.0 / dx,
+        widest.1
+    );
+}

@@ -331,6 +331,16 @@ impl Geometry {
         self.segments.iter().map(|s| s.signed_distance(x)).fold(f64::INFINITY, f64::min)
     }
 
+    /// Outward unit normal of the wall at `x`: the gradient of [`Geometry::signed_distance`],
+    /// by central differences over `step`.
+    pub fn normal(&self, x: &Vector<3>, step: f64) -> Vector<3> {
+        Vector::<3>::from_fn(|k, _| {
+            let d = Vector::<3>::ith(k, step);
+            self.signed_distance(&(x + d)) - self.signed_distance(&(x - d))
+        })
+        .normalize()
+    }
+
     /// Distance past cap `o` along its normal (positive beyond it), if `x` is within `reach`
     /// of its axis.
     fn beyond(o: &Opening, x: &Vector<3>, reach: f64) -> Option<f64> {
@@ -439,6 +449,20 @@ pub fn lattice_origin(cfg: &Config, g: &Geometry) -> Vector<3> {
     }
 }
 
+/// Whether one of the 26 lattice neighbours of `x` lies `inside`: the sites of a single wall
+/// layer, the lattice's shell around the lumen. The sites within one spacing of the wall, taken
+/// instead, leave gaps between diagonal neighbours where the wall is oblique to the lattice: at
+/// dx = 1.25 mm, straight paths out of the lumen passed up to 0.84 spacings from every wall
+/// site (the repulsion's range is one spacing), and the rigid `--wall-layers 1` run let blood
+/// through at systole (seven particles by t = 0.68 s, at the bulb and at the bifurcation). The
+/// shell's cells cover every path out of the lumen's cells; its widest path passes 0.69
+/// spacings from a site (`tests/carotid.rs`).
+fn on_shell(x: &Vector<3>, dx: f64, inside: impl Fn(&Vector<3>) -> bool) -> bool {
+    (-1..=1)
+        .flat_map(|a| (-1..=1).flat_map(move |b| (-1..=1).map(move |c| Vector::<3>::new(a as f64, b as f64, c as f64))))
+        .any(|o| o != Vector::<3>::zeros() && inside(&(x + o * dx)))
+}
+
 /// Two unit vectors spanning the plane normal to `n`.
 fn plane_axes(n: &Vector<3>) -> (Vector<3>, Vector<3>) {
     // Cross with the axis least aligned with n, so that the product never vanishes.
@@ -468,7 +492,27 @@ pub fn build_in(
     // Wall particles fill `wall_layers` spacings outside the lumen (the rim around the mothers
     // and past the outlets included); the mothers always fill LAYERS behind the inlet, so that
     // the new-borns have a full kernel support.
-    let wall = cfg.wall_layers as f64 * dx;
+    let layers = cfg.wall_layers as f64;
+    // A neighbour is at most √3 spacings away, so a shell site lies within that of the lumen.
+    let single = cfg.wall_layers == 1;
+    let in_wall = |x: &Vector<3>, sd: f64| {
+        if single {
+            sd < 3f64.sqrt() * dx && on_shell(x, dx, |y| g.signed_distance(y) < 0.0)
+        } else {
+            sd < layers * dx
+        }
+    };
+    let radial_of = |x: &Vector<3>| {
+        let along = (x - g.inlet.centre).dot(&g.inlet.normal);
+        ((x - g.inlet.centre) - g.inlet.normal * along).norm()
+    };
+    let in_rim = |x: &Vector<3>, radial: f64| {
+        if single {
+            radial < g.inlet.radius + 3f64.sqrt() * dx && on_shell(x, dx, |y| radial_of(y) < g.inlet.radius)
+        } else {
+            radial < g.inlet.radius + layers * dx
+        }
+    };
     for x in lattice(lo, hi, dx) {
         if let Some(along) = Geometry::beyond(&g.inlet, &x, ext) {
             // Behind the inlet cap: mothers in the lumen, walls around them, nothing further.
@@ -476,7 +520,7 @@ pub fn build_in(
                 let radial = ((x - g.inlet.centre) - g.inlet.normal * along).norm();
                 if radial < g.inlet.radius {
                     inits.push(ParticleInit::new(x, m, RHO, h_m).with_status(LifeStatus::Mother).with_group(0));
-                } else if radial < g.inlet.radius + wall {
+                } else if in_rim(&x, radial) {
                     inits.push(ParticleInit::new(x, m, RHO, h).with_status(LifeStatus::Wall));
                 }
             }
@@ -485,7 +529,7 @@ pub fn build_in(
         let sd = g.signed_distance(&x);
         if let Some(along) = g.outlets.iter().find_map(|o| Geometry::beyond(o, &x, ext)) {
             // Past an outlet cap: the wall goes on for its layers, the lumen stays empty.
-            if along < ext && (0.0..wall).contains(&sd) {
+            if along < ext && sd >= 0.0 && in_wall(&x, sd) {
                 inits.push(ParticleInit::new(x, m, RHO, h).with_status(LifeStatus::Wall));
             }
             continue;
@@ -499,7 +543,7 @@ pub fn build_in(
                         .with_group(0),
                 );
             }
-        } else if sd < wall {
+        } else if in_wall(&x, sd) {
             inits.push(ParticleInit::new(x, m, RHO, h).with_status(LifeStatus::Wall));
         }
     }
@@ -562,9 +606,10 @@ pub fn build_in(
 }
 
 /// Puts a free particle of the wall material (material 1) at each wall probe, one layer into
-/// the wall behind the first, intact layer of dummy particles, and holds it with fixed
-/// particles of that material on the lattice sites around and behind it (within 1.5 spacings,
-/// out to three layers; added where the wall is thinner). The probe feels the blood through
+/// the wall behind the first, intact layer of dummy particles (the lattice's shell around the
+/// lumen, [`on_shell`]), and holds it with fixed particles of that material on the lattice
+/// sites around and behind it (within 1.5 spacings, the shell excepted; added where the wall is
+/// thinner). The probe feels the blood through
 /// the kernel, across the first layer. Every site the blood touches stays a rigid dummy
 /// particle: fixed particles of a solid do not mirror the blood's pressure as dummy particles
 /// do, and the blood went through a whole wall of them (blow-up at t = 0.27 s), through a
@@ -579,6 +624,8 @@ fn make_elastic(cfg: &Config, g: &Geometry, inits: &mut Vec<ParticleInit<3>>) {
     let solid =
         |x: Vector<3>| ParticleInit::new(x, WALL_RHO * dx.powi(3), WALL_RHO, dx).with_material(1).with_fixed(true);
     let Some(anchor) = inits.iter().find(|p| p.status == LifeStatus::Wall).map(|p| p.pos) else { return };
+    // Behind the first layer: outside the lumen and off its shell.
+    let behind = |y: &Vector<3>| g.signed_distance(y) >= 0.0 && !on_shell(y, dx, |z| g.signed_distance(z) < 0.0);
     let snap = |y: Vector<3>| anchor + (y - anchor).map(|c| (c / dx).round() * dx);
     for (n, (_, x)) in g.wall_probes.iter().enumerate() {
         // The second-layer site nearest the probe point.
@@ -586,13 +633,12 @@ fn make_elastic(cfg: &Config, g: &Geometry, inits: &mut Vec<ParticleInit<3>>) {
         let probe = lattice(Vector::<3>::repeat(-3.5 * dx), Vector::<3>::repeat(3.5 * dx), dx)
             .into_iter()
             .map(|o| around + o)
-            .filter(|y| (dx..2.0 * dx).contains(&g.signed_distance(y)) && !near_cap(y))
+            .filter(|y| behind(y) && !near_cap(y))
             .min_by(|a, b| (a - x).norm().total_cmp(&(b - x).norm()));
         let Some(centre) = probe else { continue };
         for offset in lattice(Vector::<3>::repeat(-2.5 * dx), Vector::<3>::repeat(2.5 * dx), dx) {
             let site = centre + offset;
-            let sd = g.signed_distance(&site);
-            if offset.norm() > 1.5 * dx || sd < dx || sd >= LAYERS * dx {
+            if offset.norm() > 1.5 * dx || !behind(&site) {
                 continue;
             }
             let init = if offset.norm() < 0.1 * dx {
