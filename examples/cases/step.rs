@@ -387,13 +387,26 @@ impl WallVelocity {
             .collect()
     }
 
-    /// Reattachment length: where the mean near-wall velocity turns from backward to forward
-    /// downstream of the core of the primary eddy (the most negative near-wall velocity),
-    /// linearly interpolated; corner eddies and noise near the step, where the near-wall flow
-    /// hovers about zero, are passed over. `None` if nothing flows backward or the eddy reaches
-    /// the outlet.
+    /// Reattachment length: where the mean near-wall velocity, smoothed along the wall over the
+    /// kernel's support (a running mean over 3 spacings either side), turns from backward to
+    /// forward downstream of the core of the primary eddy (the most negative smoothed
+    /// velocity), linearly interpolated; corner eddies and noise near the step, where the
+    /// near-wall flow hovers about zero, are passed over. `None` if nothing flows backward or
+    /// the eddy reaches the outlet.
+    ///
+    /// Unsmoothed, the first sign change is biased short by the particle noise where the
+    /// backflow fades: at Re 100 (10 per h, 12–24 h/U) the bins scatter by about ±0.02 U about
+    /// a backflow of 0.03 U, and the first crossing came at 2.94 while the profile stays
+    /// negative to 3.2–3.3.
     pub fn reattachment(&self) -> Option<f64> {
-        let prof = self.profile();
+        let raw = self.profile();
+        let half = 3;
+        let prof: Vec<(f64, f64)> = (0..raw.len())
+            .map(|k| {
+                let window = &raw[k.saturating_sub(half)..(k + half + 1).min(raw.len())];
+                (raw[k].0, window.iter().map(|p| p.1).sum::<f64>() / window.len() as f64)
+            })
+            .collect();
         let core = prof.iter().enumerate().filter(|(_, p)| p.1 < 0.0).min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))?.0;
         prof[core..]
             .windows(2)
