@@ -56,7 +56,7 @@ struct Args {
     #[arg(long)]
     vtk: bool,
     /// Layers of wall particles: 3 (default) fill the kernel's support; 1 is the paper's single
-    /// fixed layer, held by the repulsive wall force alone.
+    /// fixed layer (the lattice sites next to the lumen's), held by the repulsive wall force.
     #[arg(long, default_value_t = 3)]
     wall_layers: usize,
     /// The paper's free wall probes: a free particle of the wall material (E = 3.61e5 Pa,

@@ -359,7 +359,8 @@ pub struct Config {
     pub t_fill: f64,
     /// Output interval (s).
     pub every: f64,
-    /// Layers of wall particles (3, the quintic kernel's support; 1: the paper's single layer).
+    /// Layers of wall particles (3, the quintic kernel's support; 1: the paper's single layer,
+    /// the lattice's shell around the lumen).
     pub wall_layers: usize,
     /// The paper's free wall probes: at each of [`Geometry::wall_probes`] a free particle of
     /// the elastic wall material (E = 3.61e5 Pa, ν = 0.49), held by fixed particles of the
@@ -489,9 +490,9 @@ pub fn build_in(
     let (_, hi) = g.bounds(ext + dx);
     let lo = lattice_origin(cfg, &g);
     let mut inits = Vec::new();
-    // Wall particles fill `wall_layers` spacings outside the lumen (the rim around the mothers
-    // and past the outlets included); the mothers always fill LAYERS behind the inlet, so that
-    // the new-borns have a full kernel support.
+    // Wall particles fill `wall_layers` spacings outside the lumen, or for one layer its shell
+    // (the rim around the mothers and past the outlets included); the mothers always fill
+    // LAYERS behind the inlet, so that the new-borns have a full kernel support.
     let layers = cfg.wall_layers as f64;
     // A neighbour is at most √3 spacings away, so a shell site lies within that of the lumen.
     let single = cfg.wall_layers == 1;
