@@ -35,9 +35,10 @@ fn laminar_step_separates_reattaches_and_keeps_its_particles() {
     assert!((end / start - 1.0).abs() <= 0.005, "fluid particles {start} -> {end}");
 }
 
-/// The acceptance bound of issue 5. The reattachment is taken from the near-wall velocity
-/// smoothed over the kernel's support; the unsmoothed first sign change gave 2.942 only
-/// because the particle noise crossed zero early where the backflow fades.
+/// The acceptance bound of issue 5 at the coarse resolution. The reattachment is taken from the
+/// near-wall velocity smoothed over the kernel's support; the unsmoothed first sign change gave
+/// 2.942 only because the particle noise crossed zero early where the backflow fades. At 20
+/// particles per h (`--re 100 --full`, 13 min) the same run gives 3.059, +4.7 %.
 #[test]
 #[ignore = "fails: x_r/h = 3.216 at Re 100, 10.1 % above Erturk's 2.922 (bound 10 %)"]
 fn laminar_step_reattaches_within_10_percent_of_erturk() {
