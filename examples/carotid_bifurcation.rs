@@ -65,6 +65,10 @@ struct Args {
     /// `--wall-layers 1`, the paper's set-up, fill and beat take about an hour on 2 cores.
     #[arg(long)]
     elastic_wall: bool,
+    /// With --elastic-wall: a Kelvin–Voigt viscosity of the wall material, in Pa·s (default 0,
+    /// the paper's purely elastic wall; its free probes then ring undamped).
+    #[arg(long, default_value_t = 0.0)]
+    wall_damping: f64,
     /// Take the vessel from STL instead: one ASCII file with `solid` blocks named `wall…`,
     /// `inlet…` and `outlet…` (e.g. `outlet_ICA`), or several files, one patch each, named by
     /// their file stems. Repeat the flag for several files.
@@ -107,6 +111,14 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     }
     cfg.wall_layers = args.wall_layers;
     cfg.elastic_wall = args.elastic_wall;
+    if args.wall_damping != 0.0 && !args.elastic_wall {
+        return Err(SphError::param(
+            "wall-damping",
+            args.wall_damping,
+            "needs --elastic-wall (a rigid wall has nothing to damp)",
+        ));
+    }
+    cfg.wall_damping = args.wall_damping;
     if cfg.elastic_wall {
         println!("  --elastic-wall: the wall's P-wave speed makes the time step about 16 times smaller");
     }

@@ -366,6 +366,9 @@ pub struct Config {
     /// the elastic wall material (E = 3.61e5 Pa, ν = 0.49), held by fixed particles of the
     /// same material around it, in a wall of fixed dummy particles. Off: no free particle.
     pub elastic_wall: bool,
+    /// Kelvin–Voigt viscosity of the elastic wall material in Pa·s (0: the paper's purely
+    /// elastic wall, whose free probes ring undamped).
+    pub wall_damping: f64,
     /// A point of the particle lattice (default: the corner of the vessel's bounds). Two
     /// vessels built on the same lattice differ only where their shapes do.
     pub origin: Option<Vector<3>>,
@@ -376,7 +379,15 @@ impl Config {
     /// beat runs in minutes), 0.6 s to fill the empty vessel (at dx = 1 mm it takes about
     /// 0.5 s before both outlets deliver), output every 0.02 s.
     pub fn new() -> Self {
-        Self { dx: 1.25, t_fill: 0.6, every: 0.02, wall_layers: 3, elastic_wall: false, origin: None }
+        Self {
+            dx: 1.25,
+            t_fill: 0.6,
+            every: 0.02,
+            wall_layers: 3,
+            elastic_wall: false,
+            wall_damping: 0.0,
+            origin: None,
+        }
     }
 }
 
@@ -601,7 +612,7 @@ pub fn build_in(
         .boundary(lc)
         .params(params);
     if cfg.elastic_wall {
-        builder = builder.material(JaumannElastic::new(WALL_RHO, WALL_E, WALL_NU)?);
+        builder = builder.material(JaumannElastic::new(WALL_RHO, WALL_E, WALL_NU)?.with_damping(cfg.wall_damping)?);
     }
     Ok((builder.build()?, stats, g))
 }

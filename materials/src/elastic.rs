@@ -1,7 +1,7 @@
 //! Jaumann-rate elastic solid (section 2.3 of the reference paper, Eqs. 4–8).
 
 use serde::{Deserialize, Serialize};
-use sphkit::error::check_positive;
+use sphkit::error::{check_non_negative, check_positive};
 use sphkit::{Material, Result, SphError, Tensor};
 
 /// Linear elastic solid with the Jaumann (objective) stress rate.
@@ -17,6 +17,10 @@ use sphkit::{Material, Result, SphError, Tensor};
 /// factor 2 is used here. The ⅓ is the paper's (plane strain in 2D). `S_ik Ω_jk + S_kj Ω_ik` of
 /// Eq. 6 is `Ω S − S Ω` for an antisymmetric `Ω`: it rotates the stress with the material, so a
 /// rigid rotation leaves its magnitude unchanged.
+///
+/// Optionally viscoelastic (Kelvin–Voigt, [`JaumannElastic::with_damping`]): the stress the
+/// momentum equation sees is `−p I + S + 2η (ε̇ − ⅓ tr(ε̇) I)`. Without it nothing damps a
+/// solid's own vibrations: a lone free wall particle in the carotid rings at up to 0.3 m/s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct JaumannElastic {
     /// Reference density ρ0.
@@ -31,6 +35,9 @@ pub struct JaumannElastic {
     pub bulk_modulus: f64,
     /// Sound speed c0 = sqrt(K/ρ0).
     pub c0: f64,
+    /// Kelvin–Voigt shear viscosity η (0: purely elastic).
+    #[serde(default)]
+    pub damping: f64,
 }
 
 impl JaumannElastic {
@@ -43,7 +50,16 @@ impl JaumannElastic {
         }
         let shear_modulus = youngs_modulus / (2.0 * (1.0 + poisson_ratio));
         let bulk_modulus = youngs_modulus / (3.0 * (1.0 - 2.0 * poisson_ratio));
-        Ok(Self { rho0, youngs_modulus, poisson_ratio, shear_modulus, bulk_modulus, c0: (bulk_modulus / rho0).sqrt() })
+        let c0 = (bulk_modulus / rho0).sqrt();
+        Ok(Self { rho0, youngs_modulus, poisson_ratio, shear_modulus, bulk_modulus, c0, damping: 0.0 })
+    }
+
+    /// Adds a Kelvin–Voigt viscosity `η ≥ 0` in parallel with the deviatoric stiffness: a shear
+    /// mode of wavenumber k then decays as `exp(−η k² t / (2ρ0))`.
+    pub fn with_damping(mut self, eta: f64) -> Result<Self> {
+        check_non_negative("damping", eta)?;
+        self.damping = eta;
+        Ok(self)
     }
 }
 
@@ -92,8 +108,17 @@ impl<const D: usize> Material<D> for JaumannElastic {
         true
     }
 
-    fn extra_stress(&self, _grad_v: &Tensor<D>, state: &Tensor<D>) -> Tensor<D> {
-        *state
+    fn kinematic_viscosity(&self) -> f64 {
+        // Sets the viscous limit of the time step.
+        self.damping / self.rho0
+    }
+
+    fn extra_stress(&self, grad_v: &Tensor<D>, state: &Tensor<D>) -> Tensor<D> {
+        if self.damping == 0.0 {
+            return *state;
+        }
+        let eps = (grad_v + grad_v.transpose()) * 0.5;
+        state + (eps - Tensor::<D>::identity() * (eps.trace() / 3.0)) * (2.0 * self.damping)
     }
 
     fn state_rate(&self, grad_v: &Tensor<D>, state: &Tensor<D>) -> Tensor<D> {
