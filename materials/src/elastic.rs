@@ -117,14 +117,17 @@ impl<const D: usize> Material<D> for JaumannElastic {
         if self.damping == 0.0 {
             return *state;
         }
-        let eps = (grad_v + grad_v.transpose()) * 0.5;
-        state + (eps - Tensor::<D>::identity() * (eps.trace() / 3.0)) * (2.0 * self.damping)
+        state + deviatoric_strain_rate(grad_v) * (2.0 * self.damping)
     }
 
     fn state_rate(&self, grad_v: &Tensor<D>, state: &Tensor<D>) -> Tensor<D> {
-        let eps = (grad_v + grad_v.transpose()) * 0.5;
         let omega = (grad_v - grad_v.transpose()) * 0.5;
-        let dev = eps - Tensor::<D>::identity() * (eps.trace() / 3.0);
-        dev * (2.0 * self.shear_modulus) + omega * state - state * omega
+        deviatoric_strain_rate(grad_v) * (2.0 * self.shear_modulus) + omega * state - state * omega
     }
+}
+
+/// `ε̇ − ⅓ tr(ε̇) I` with `ε̇ = (L + Lᵀ)/2` (Eq. 7), the paper's ⅓ in 2D as well.
+fn deviatoric_strain_rate<const D: usize>(grad_v: &Tensor<D>) -> Tensor<D> {
+    let eps = (grad_v + grad_v.transpose()) * 0.5;
+    eps - Tensor::<D>::identity() * (eps.trace() / 3.0)
 }
