@@ -1,8 +1,8 @@
 //! Shepard density re-initialisation: a uniform density is kept exactly, density noise is
-//! smoothed.
+//! smoothed, in new-borns as in adults.
 
 use sphkit::geometry::lattice;
-use sphkit::{ParticleInit, Particles, SimulationBuilder, SolverParams, Vector};
+use sphkit::{LifeStatus, ParticleInit, Particles, SimulationBuilder, SolverParams, Vector};
 use sphkit_boundaries::Periodic;
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::NewtonianFluid;
@@ -13,6 +13,10 @@ fn spread(rhos: &[f64]) -> f64 {
 }
 
 fn run(noise: f64) -> (f64, f64, f64) {
+    run_as(noise, LifeStatus::Adult)
+}
+
+fn run_as(noise: f64, status: LifeStatus) -> (f64, f64, f64) {
     let dx = 0.05;
     let mut state = 12345u64;
     let inits: Vec<_> = lattice(Vector::<2>::zeros(), Vector::<2>::repeat(1.0), dx)
@@ -20,7 +24,7 @@ fn run(noise: f64) -> (f64, f64, f64) {
         .map(|x| {
             state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             let r = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
-            ParticleInit::new(x, dx * dx, 1.0 + noise * r, dx)
+            ParticleInit::new(x, dx * dx, 1.0 + noise * r, dx).with_status(status)
         })
         .collect();
     let before: Vec<f64> = inits.iter().map(|p| p.rho).collect();
@@ -48,6 +52,16 @@ fn density_noise_is_smoothed() {
     println!("density spread {before:.4} → {after:.4}, mean {mean:.5}");
     // White noise averaged with the kernel weights: the spread shrinks by about
     // sqrt(N_eff), N_eff = (Σ W)² / Σ W² ≈ 7 for the quintic spline at h = dx, i.e. ≈ 2.6×.
+    assert!(after < 0.5 * before, "spread {before} → {after}");
+    assert!((mean - 1.0).abs() < 2e-3, "mean density moved to {mean}");
+}
+
+/// A lifecycle inlet's copies inherit their original's density: unfiltered, the new-borns'
+/// density error would accumulate over the generations.
+#[test]
+fn new_born_density_noise_is_smoothed() {
+    let (before, after, mean) = run_as(0.1, LifeStatus::NewBorn);
+    println!("new-born density spread {before:.4} → {after:.4}, mean {mean:.5}");
     assert!(after < 0.5 * before, "spread {before} → {after}");
     assert!((mean - 1.0).abs() < 2e-3, "mean density moved to {mean}");
 }

@@ -555,7 +555,12 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             *out = (rho[i], 0.0);
             // Fluids only: a solid's density carries its strain, and the solid's neighbours
             // (another rest density) would pollute a fluid's average.
-            if !alive[i] || status[i] != LifeStatus::Adult || mat[material[i]].has_state {
+            // New-borns too: they integrate the continuity equation as adults do, and each copy
+            // inherits its original's density, so without the filter an inlet's density error
+            // accumulates over the generations (in the carotid at 0.5 mm a slow new-born by
+            // the wall reached ρ/ρ0 = 1.94 by t = 0.46 s and the run blew up).
+            if !alive[i] || !matches!(status[i], LifeStatus::Adult | LifeStatus::NewBorn) || mat[material[i]].has_state
+            {
                 return;
             }
             let w0 = kernel.w(0.0, h[i]);

@@ -152,8 +152,8 @@ pub struct SolverParams<const D: usize> {
     /// that it is exact for linear velocity fields even where the support is truncated: at the
     /// free surfaces of a thin solid, whose outer fibres carry the bending stress.
     pub gradient_correction: bool,
-    /// Re-initialise the density of fluid adults (solids keep theirs, and are left out of the
-    /// fluid's sums) every this many steps with the Shepard-filtered
+    /// Re-initialise the density of fluid adults and new-borns (solids keep theirs, and are
+    /// left out of the fluid's sums) every this many steps with the Shepard-filtered
     /// summation `ρ_i = Σ m_j W_ij / Σ (m_j/ρ_j) W_ij` (Colagrossi & Landrini 2003); 0: never.
     /// A kernel average normalised by the particle volumes, exact for a uniform density: it
     /// removes the density noise the continuity equation accumulates when particles are born,
