@@ -6,7 +6,8 @@
 //! keeps the pressure positive while the flow decelerates (see `cases/womersley.rs`).
 //!
 //! `--pipe`: the same in a 3D pipe of diameter 1 (Bessel-function profile), 10 across, α = 4.7
-//! only by default; experimental: it does not meet the 5 % bound yet.
+//! only by default, with the summation density relaxed over 0.1 (`--continuity`: the continuity
+//! density, whose profiles ran up to 7.9 % of the peak fast).
 //!
 //! ```text
 //! cargo run --release --example womersley [-- --alpha 4.7 --n-across 20 | --pipe]
@@ -43,7 +44,7 @@ struct Args {
     /// Finer run (40 across, six cycles; the pipe 20 across).
     #[arg(long)]
     full: bool,
-    /// A 3D pipe instead of the 2D channel (experimental: the profiles 8 % of the peak off at 10 across).
+    /// A 3D pipe instead of the 2D channel (10 across: the profiles within 4.32 % of the peak at α = 4.7).
     #[arg(long)]
     pipe: bool,
     /// Cycles to run; the last is measured. The start-up transient (the pressure field building
@@ -51,6 +52,15 @@ struct Args {
     /// at α = 1 the error is 4.8 % of the peak after three cycles, 1.7 % after five.
     #[arg(long, default_value_t = 5)]
     cycles: usize,
+    /// Pipe only: relaxation time of the summation density of interior adults
+    /// (`SolverParams::summation_relaxation`, in the time unit of which the period is 4;
+    /// default 0.1, about 60 steps).
+    #[arg(long)]
+    summation_relaxation: Option<f64>,
+    /// Pipe only: the continuity density instead of the relaxed summation density (the scheme
+    /// before: profiles up to 7.9 % of the peak fast at α = 4.7).
+    #[arg(long)]
+    continuity: bool,
     /// Folder for figures and CSV.
     #[arg(long, default_value = "out/womersley")]
     out: PathBuf,
@@ -65,11 +75,18 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     // The pipe takes about nine minutes per Womersley number at 10 across: α = 4.7 only unless
     // asked.
     let alphas = args.alpha.map_or(if args.pipe { vec![4.7] } else { vec![4.7, 1.0] }, |a| vec![a]);
-    if args.pipe {
-        println!(
-            "womersley: the 3D pipe is experimental: at 10 across after five cycles the centreline amplitude is \
-             right but the profiles run up to 8 % of the peak fast (bound 5 %)"
-        );
+    if let (Some(tau), false) = (args.summation_relaxation, args.pipe) {
+        return Err(SphError::param(
+            "summation_relaxation",
+            tau,
+            "the summation density option belongs to the pipe (--pipe)",
+        ));
+    }
+    if args.continuity && !args.pipe {
+        return Err(SphError::param("continuity", 1.0, "belongs to the pipe (--pipe); the channel always uses it"));
+    }
+    if let (Some(tau), true) = (args.summation_relaxation, args.continuity) {
+        return Err(SphError::param("summation_relaxation", tau, "--continuity leaves no summation density to relax"));
     }
     std::fs::create_dir_all(&args.out).map_err(|e| SphError::Output(format!("{}: {e}", args.out.display())))?;
     let mut errors = Vec::new();
@@ -81,16 +98,21 @@ fn run(args: &Args) -> sphkit::Result<bool> {
             n_across: if args.full { full_n } else { args.n_across.unwrap_or(default_n) },
             alpha,
             cycles: if args.full { 6 } else { args.cycles.max(2) },
+            summation: (args.pipe && !args.continuity).then(|| args.summation_relaxation.unwrap_or(0.1)),
         };
         let w = womersley::analytic_for(shape, alpha)?;
         println!(
-            "womersley: {} alpha {alpha}, {} across, period {}, Q = {:.4} + {:.4} cos ωt, {} cycles",
+            "womersley: {} alpha {alpha}, {} across, period {}, Q = {:.4} + {:.4} cos ωt, {} cycles{}",
             if args.pipe { "pipe" } else { "channel" },
             cfg.n_across,
             womersley::PERIOD,
             w.flow_rate(0.25 * womersley::PERIOD),
             w.flow_rate(0.0) - w.flow_rate(0.25 * womersley::PERIOD),
-            cfg.cycles
+            cfg.cycles,
+            match cfg.summation {
+                Some(tau) => format!(", summation density relaxed over {tau}"),
+                None => ", continuity density".into(),
+            }
         );
         let started = std::time::Instant::now();
         let out = womersley::run(&cfg, |_| {})?;

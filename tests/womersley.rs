@@ -14,9 +14,11 @@ mod pipe;
 mod womersley;
 
 fn check(alpha: f64, n_across: usize) {
-    let out =
-        womersley::run(&womersley::Config { shape: womersley::Shape::Channel, n_across, alpha, cycles: 4 }, |_| {})
-            .unwrap();
+    let out = womersley::run(
+        &womersley::Config { shape: womersley::Shape::Channel, n_across, alpha, cycles: 4, summation: None },
+        |_| {},
+    )
+    .unwrap();
     let amp_err = (out.amplitude.0 - out.amplitude.1).abs() / out.u_peak;
     println!(
         "alpha {alpha}: profile error {:.2} % of the peak, centreline amplitude {:.4} vs {:.4} ({:.2} %)",

@@ -56,13 +56,16 @@ pub struct Flow {
     pub shepard_every: u64,
     /// δ-SPH density diffusion and particle shifting.
     pub regularise: bool,
+    /// With `regularise`: the summation density for interior adults, relaxed over this time
+    /// ([`SolverParams::summation_relaxation`]); `None` keeps the continuity density.
+    pub summation: Option<f64>,
 }
 
 impl Flow {
     /// Steady Poiseuille flow of this module's constants.
     pub fn steady() -> Result<Self> {
         let velocity = profiles::parabolic_pipe(Vector::<3>::zeros(), Vector::<3>::new(1.0, 0.0, 0.0), R, U_MAX)?;
-        Ok(Self { velocity, nu: NU, c0: C0, background: 0.0, shepard_every: 20, regularise: false })
+        Ok(Self { velocity, nu: NU, c0: C0, background: 0.0, shepard_every: 20, regularise: false, summation: None })
     }
 }
 
@@ -146,6 +149,10 @@ pub fn build_with(
     if flow.regularise {
         params.density_diffusion = Some(0.1);
         params.particle_shifting = Some(sphkit::ParticleShifting::default());
+        if let Some(tau) = flow.summation {
+            params.summation_density = true;
+            params.summation_relaxation = tau;
+        }
     }
     let sim = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
         .material(NewtonianFluid::new(rho0, flow.c0, rho0 * flow.nu)?.with_background_pressure(flow.background)?)

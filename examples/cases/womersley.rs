@@ -54,6 +54,10 @@ pub struct Config {
     pub alpha: f64,
     /// Cycles to run; the last is measured.
     pub cycles: usize,
+    /// Pipe only: the summation density of interior adults relaxed over this time
+    /// ([`sphkit::SolverParams::summation_relaxation`]; the example's default 0.1); `None`
+    /// keeps the continuity density.
+    pub summation: Option<f64>,
 }
 
 /// Pipe volume flow with the channel's mean centreline velocity (0.75 in Poiseuille flow, twice
@@ -226,8 +230,19 @@ pub fn run(cfg: &Config, on_progress: impl FnMut(f64)) -> Result<Outcome> {
             // from 13.3 % of the peak to 7.6 %; at 10 across after five the centreline
             // amplitude from 11.5 % to 0.6 %, but the whole profile then runs 4–8 % of the peak
             // fast, as the regularised step did, where the shifted particles spread without
-            // their density falling (not measured in the pipe).
-            let flow = pipe::Flow { velocity, nu, c0, background, shepard_every: 0, regularise: true };
+            // their density falling. The summation density relaxed over 0.1 (about 60 steps;
+            // `Config::summation`) ties the density to the particle volume again: at α = 4.7
+            // the profiles then come within 4.32 % of the peak, the centreline amplitude
+            // within 0.88 %.
+            let flow = pipe::Flow {
+                velocity,
+                nu,
+                c0,
+                background,
+                shepard_every: 0,
+                regularise: true,
+                summation: cfg.summation,
+            };
             let (mut sim, _) = pipe::build_with(n_radius, length, false, &flow)?;
             let length = (length / dx).round() * dx;
             measure(&mut sim, start, on_progress, |sim| sample_pipe(sim, dx, length, &w))?
