@@ -20,6 +20,10 @@
 //! the pressure field relative to the outlet (Fig. 14), the pressure at the step edge over time
 //! (Fig. 15, also CSV), the near-wall velocity; VTK frames with `--vtk`.
 //!
+//! `--checkpoint FILE` writes the run's state every `--checkpoint-every` samples, and
+//! `--restart FILE` goes on from it with the same arguments, bitwise as one run: the
+//! full-length elastic-wall case (hours) can be taken in parts.
+//!
 //! ```text
 //! cargo run --release --example backward_facing_step [-- --full | --re 100 | --elastic-wall]
 //! ```
@@ -100,6 +104,15 @@ struct Args {
     /// Write VTK frames every H/U.
     #[arg(long)]
     vtk: bool,
+    /// Write a checkpoint (the run's state, to go on from with --restart) to this file.
+    #[arg(long)]
+    checkpoint: Option<PathBuf>,
+    /// Samples (of 0.25 h/U) between checkpoints.
+    #[arg(long, default_value_t = 40)]
+    checkpoint_every: usize,
+    /// Go on from a checkpoint written by a run with the same arguments.
+    #[arg(long)]
+    restart: Option<PathBuf>,
 }
 
 fn main() {
@@ -215,14 +228,24 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         );
     }
     std::fs::create_dir_all(&args.out).map_err(|e| out_err(&args.out, e))?;
-    let mut series = if args.vtk { Some(VtkSeries::new(&args.out, "step")?) } else { None };
+    let series = if args.vtk { Some(VtkSeries::new(&args.out, "step")?) } else { None };
     let bar = ProgressBar::new(cfg.t_end.ceil() as u64);
     bar.set_style(ProgressStyle::with_template("{bar:40} t = {pos}/{len} h/U [{elapsed_precise} / {eta}]").unwrap());
     let every = 0.25;
-    let mut k = 0u64;
-    let rec = step::run(&cfg, &mut sim, every, |sim| {
+    let ck = step::Checkpoints {
+        path: args.checkpoint.clone(),
+        every: args.checkpoint_every,
+        restart: args.restart.clone(),
+        key: format!("vtk {} out {}", args.vtk, args.out.display()),
+    };
+    if let Some(path) = &args.restart {
+        println!("  going on from the checkpoint {}", path.display());
+    }
+    // Samples taken and the VTK series: the caller's state, kept in the checkpoints.
+    let mut state = (0u64, series);
+    let rec = step::run_resumable(&cfg, &mut sim, every, &ck, &mut state, |sim, (k, series)| {
         bar.set_position(sim.time() as u64);
-        k += 1;
+        *k += 1;
         if let Some(s) = series.as_mut() {
             if k.is_multiple_of((1.0 / every) as u64) {
                 s.write(sim.particles(), sim.time())?;
@@ -230,11 +253,13 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         }
         Ok(())
     })?;
+
     bar.finish_and_clear();
     let t = sim.timings();
     println!(
-        "  {} steps in {:.1} s ({:.3e} particle-steps/s), {} fluid particles at the end",
+        "  {} steps{} in {:.1} s ({:.3e} particle-steps/s), {} fluid particles at the end",
         t.steps,
+        if args.restart.is_some() { " since the restart" } else { "" },
         t.total.as_secs_f64(),
         t.particle_steps as f64 / t.total.as_secs_f64(),
         rec.fluid.last().map_or(0, |f| f.1)

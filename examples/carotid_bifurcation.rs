@@ -14,6 +14,10 @@
 //! vessel from a surface mesh. Exits non-zero if fluid leaks through the wall or an outlet
 //! carries no flow.
 //!
+//! `--checkpoint FILE` writes the run's state every `--checkpoint-every` outputs, and
+//! `--restart FILE` goes on from such a file with the same arguments: the paper-size run
+//! (`--full`, several hours on one core) can be taken in parts, with bitwise the result of one.
+//!
 //! ```text
 //! cargo run --release --example carotid_bifurcation [-- --full --vtk --out out/carotid]
 //! ```
@@ -77,6 +81,30 @@ struct Args {
     /// Write the idealised vessel as an ASCII STL file (a sample input for --stl) and exit.
     #[arg(long)]
     write_stl: Option<PathBuf>,
+    /// Write a checkpoint (the run's state, to go on from with --restart) to this file.
+    #[arg(long)]
+    checkpoint: Option<PathBuf>,
+    /// Outputs (of 0.02 s) between checkpoints.
+    #[arg(long, default_value_t = 5)]
+    checkpoint_every: usize,
+    /// Go on from a checkpoint written by a run with the same arguments.
+    #[arg(long)]
+    restart: Option<PathBuf>,
+}
+
+/// What the example keeps beside the simulation, stored in its checkpoints.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Progress {
+    /// The arguments that shape the run: a restart with others is refused.
+    key: String,
+    /// Outputs done.
+    done: usize,
+    samples: Vec<Sample>,
+    last_in: f64,
+    last_out: Vec<f64>,
+    leaked: usize,
+    systole_fig: Option<PathBuf>,
+    series: Option<VtkSeries>,
 }
 
 fn main() {
@@ -89,6 +117,7 @@ fn main() {
 type ProbeSample = (Option<f64>, Option<(f64, f64)>);
 
 /// One output sample.
+#[derive(serde::Serialize, serde::Deserialize)]
 struct Sample {
     t: f64,
     q_in: f64,
@@ -167,6 +196,21 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     );
     std::fs::create_dir_all(&args.out).map_err(|e| SphError::Output(format!("{}: {e}", args.out.display())))?;
     let mut series = if args.vtk { Some(VtkSeries::new(&args.out, "carotid")?) } else { None };
+    if args.checkpoint_every == 0 {
+        return Err(SphError::param("checkpoint-every", 0.0, "must be at least 1 output"));
+    }
+    let key = format!(
+        "dx {} t_fill {} beat {} wall_layers {} elastic_wall {} wall_damping {} stl {:?} vtk {} out {}",
+        cfg.dx,
+        cfg.t_fill,
+        args.beat,
+        cfg.wall_layers,
+        cfg.elastic_wall,
+        cfg.wall_damping,
+        args.stl,
+        args.vtk,
+        args.out.display()
+    );
     let t_end = cfg.t_fill + args.beat * carotid::BEAT;
     let n_samples = (t_end / cfg.every).round() as usize;
     let bar = ProgressBar::new(n_samples as u64);
@@ -197,7 +241,22 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let (mut last_in, mut last_out) = (0.0, vec![0.0; names.len()]);
     let mut leaked = 0usize;
     let mut systole_fig = None;
-    for k in 1..=n_samples {
+    let mut done = 0;
+    if let Some(path) = &args.restart {
+        let p: Progress = sim.restore_checkpoint(path)?;
+        if p.key != key {
+            return Err(SphError::Checkpoint {
+                path: path.display().to_string(),
+                reason: format!("written by a run with other arguments:\n  checkpoint {}\n  here       {key}", p.key),
+            });
+        }
+        (done, samples, last_in, last_out, leaked, systole_fig) =
+            (p.done, p.samples, p.last_in, p.last_out, p.leaked, p.systole_fig);
+        series = p.series;
+        println!("  restarted from {} at t = {:.2} s, output {done} of {n_samples}", path.display(), sim.time());
+        bar.set_position(done as u64);
+    }
+    for k in done + 1..=n_samples {
         let t = k as f64 * cfg.every;
         sim.run_until(t)?;
         let (m_in, m_out) = {
@@ -241,13 +300,30 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         if systole_fig.is_none() && t >= cfg.t_fill + carotid::SYSTOLE - 1e-9 {
             systole_fig = Some(mid_plane(args, &sim, cfg.dx, geo.inlet.centre[1], t - cfg.t_fill)?);
         }
+        if let Some(path) = &args.checkpoint {
+            if k % args.checkpoint_every == 0 || k == n_samples {
+                let progress = Progress {
+                    key: key.clone(),
+                    done: k,
+                    samples: std::mem::take(&mut samples),
+                    last_in,
+                    last_out: last_out.clone(),
+                    leaked,
+                    systole_fig: systole_fig.clone(),
+                    series: series.clone(),
+                };
+                sim.write_checkpoint(path, &progress)?;
+                samples = progress.samples;
+            }
+        }
         bar.inc(1);
     }
     bar.finish_and_clear();
     let tm = sim.timings();
     println!(
-        "  {} steps in {:.1} s ({:.3e} particle-steps/s)",
+        "  {} steps{} in {:.1} s ({:.3e} particle-steps/s)",
         tm.steps,
+        if args.restart.is_some() { " since the restart" } else { "" },
         tm.total.as_secs_f64(),
         tm.particle_steps as f64 / tm.total.as_secs_f64()
     );

@@ -142,6 +142,19 @@ pub trait Boundary<const D: usize>: Send + Sync {
     /// Called after every velocity update: overwrite the velocities of particles whose velocity is
     /// prescribed (new-borns of an inlet, a moving wall, …).
     fn prescribe(&mut self, _particles: &mut Particles<D>, _time: f64) {}
+
+    /// State the boundary carries from one step to the next (counters, a record of what it
+    /// did), for [`crate::Simulation::write_checkpoint`]; [`crate::checkpoint::encode`] is the
+    /// encoding the built-ins use. A boundary whose only state lives in the particle store keeps
+    /// the default, which stores nothing.
+    fn save_state(&self) -> Result<Vec<u8>> {
+        Ok(Vec::new())
+    }
+
+    /// Takes back what [`Boundary::save_state`] stored, when a run goes on from a checkpoint.
+    fn restore_state(&mut self, _state: &[u8]) -> Result<()> {
+        Ok(())
+    }
 }
 
 #[cfg(test)]

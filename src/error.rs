@@ -97,6 +97,14 @@ pub enum SphError {
         /// What is wrong, with the line where it helps.
         reason: String,
     },
+    /// A checkpoint cannot be written, read, or does not fit the simulation it is restored into.
+    #[error("checkpoint {path}: {reason}")]
+    Checkpoint {
+        /// The checkpoint file.
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// Writing output failed.
     #[error("output error: {0}")]
     Output(String),

@@ -24,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod boundary;
+pub mod checkpoint;
 pub mod dim;
 pub mod error;
 pub mod geometry;

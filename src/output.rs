@@ -59,8 +59,9 @@ pub fn write_vtu<const D: usize>(path: &Path, particles: &Particles<D>) -> Resul
 }
 
 /// A series of `.vtu` frames in one folder, indexed by a `.pvd` file rewritten after every frame
-/// so that a run stopped early still opens in ParaView.
-#[derive(Debug, Clone)]
+/// so that a run stopped early still opens in ParaView. It serialises, so that a run kept in
+/// checkpoints (see [`crate::checkpoint`]) can carry its series along and append to it.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct VtkSeries {
     dir: PathBuf,
     name: String,

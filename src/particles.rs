@@ -5,6 +5,8 @@
 //! particle has a stable id that never changes (not even when the store is reordered) and is never
 //! handed out twice.
 
+use serde::{Deserialize, Serialize};
+
 use crate::dim::{Tensor, Vector};
 use crate::error::{Result, SphError};
 use crate::status::LifeStatus;
@@ -173,7 +175,7 @@ pub struct ParticleFields<'a, const D: usize> {
 /// Slices returned by the `*_mut` accessors let boundaries and users change values but never the
 /// number of slots: spawning and deleting go through [`Particles::spawn`] and
 /// [`Particles::delete`]. Dead slots keep their last values and are skipped by the solver.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Particles<const D: usize> {
     pos: Vec<Vector<D>>,
     vel: Vec<Vector<D>>,
@@ -313,6 +315,47 @@ impl<const D: usize> Particles<D> {
     /// before can be recognised as stale.
     pub fn generation(&self) -> u64 {
         self.generation
+    }
+
+    /// Checks that a store read back from a checkpoint is whole: every per-slot array as long as
+    /// the others, the free list exactly the dead slots, materials and ids in range.
+    pub(crate) fn check_layout(&self, n_materials: usize) -> std::result::Result<(), String> {
+        let n = self.len();
+        let lens = [
+            self.vel.len(),
+            self.acc.len(),
+            self.rho.len(),
+            self.drho.len(),
+            self.p.len(),
+            self.mass.len(),
+            self.h.len(),
+            self.stress.len(),
+            self.dstress.len(),
+            self.status.len(),
+            self.material.len(),
+            self.init_pos.len(),
+            self.fixed.len(),
+            self.group.len(),
+            self.id.len(),
+            self.alive.len(),
+        ];
+        if lens.iter().any(|&l| l != n) {
+            return Err(format!("particle arrays of unequal length ({n} positions, others {lens:?})"));
+        }
+        let mut dead: Vec<usize> = (0..n).filter(|&i| !self.alive[i]).collect();
+        let mut free = self.free.clone();
+        free.sort_unstable();
+        dead.sort_unstable();
+        if free != dead {
+            return Err("the free-slot list does not match the dead slots".into());
+        }
+        if let Some(i) = self.alive_indices().find(|&i| self.material[i] >= n_materials) {
+            return Err(format!("slot {i} uses material {}, {n_materials} registered", self.material[i]));
+        }
+        if let Some(i) = self.alive_indices().find(|&i| self.id[i] >= self.next_id) {
+            return Err(format!("slot {i} has id {}, not below the next id {}", self.id[i], self.next_id));
+        }
+        Ok(())
     }
 
     /// The id the next spawned particle will get.

@@ -7,7 +7,7 @@ use sphkit::{Boundary, LifeStatus, NeighbourList, ParticleInit, Particles, Resul
 use crate::profiles::{ScalarFn, VelocityFn};
 
 /// Births, deaths and mass through one inlet or outlet, in the last step and since the start.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FlowCounter {
     /// Particles born (inlet) or deleted (outlet) in the last step.
     pub step_count: usize,
@@ -36,7 +36,7 @@ impl FlowCounter {
 }
 
 /// Bookkeeping of a [`Lifecycle`] boundary, shared through [`Lifecycle::stats`].
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LifecycleStats {
     /// Simulated time of the last update.
     pub time: f64,
@@ -200,6 +200,16 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         "lifecycle"
     }
 
+    /// The flow counters: everything else is in the particles' status and group tags.
+    fn save_state(&self) -> Result<Vec<u8>> {
+        sphkit::checkpoint::encode("lifecycle counters", &*self.stats.lock().unwrap())
+    }
+
+    fn restore_state(&mut self, state: &[u8]) -> Result<()> {
+        let stats: LifecycleStats = sphkit::checkpoint::decode("lifecycle counters", state)?;
+        restore_counters("lifecycle", &self.stats, stats, |s| (s.inlets.len(), s.outlets.len()))
+    }
+
     fn validate(&self, particles: &Particles<D>, _support: f64) -> Result<()> {
         if self.inlets.is_empty() && self.outlets.is_empty() {
             return Err(SphError::Empty("lifecycle boundary without inlets or outlets".into()));
@@ -343,4 +353,27 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
 /// Distance from `x` to the nearest of `points` (for placing mothers and new-borns).
 pub fn nearest_distance<const D: usize>(x: &Vector<D>, points: &[Vector<D>]) -> f64 {
     points.iter().map(|p| (p - x).norm()).fold(f64::INFINITY, f64::min)
+}
+
+/// Replaces the counters behind `shared` with `stats` if they count the same inlets and outlets
+/// (`shape`), so that a checkpoint of another set-up is refused rather than mislabelled.
+pub(crate) fn restore_counters<T>(
+    name: &str,
+    shared: &Mutex<T>,
+    stats: T,
+    shape: impl Fn(&T) -> (usize, usize),
+) -> Result<()> {
+    let mut current = shared.lock().unwrap();
+    if shape(&current) != shape(&stats) {
+        return Err(SphError::IncompatibleBoundary {
+            boundary: name.into(),
+            reason: format!(
+                "the checkpoint counts {:?} inlets and outlets, this boundary {:?}",
+                shape(&stats),
+                shape(&current)
+            ),
+        });
+    }
+    *current = stats;
+    Ok(())
 }

@@ -64,7 +64,7 @@ impl<const D: usize> DeathPlane<D> {
 
 /// Bookkeeping of a [`Planes`] boundary: per birth plane births and mass in, per death plane
 /// deaths and mass out.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PlanesStats {
     /// Simulated time of the last update.
     pub time: f64,
@@ -145,6 +145,18 @@ impl<const D: usize> Planes<D> {
 impl<const D: usize> Boundary<D> for Planes<D> {
     fn name(&self) -> &str {
         "birth/death planes"
+    }
+
+    /// The flow counters: everything else is in the particles' status.
+    fn save_state(&self) -> Result<Vec<u8>> {
+        sphkit::checkpoint::encode("plane counters", &*self.stats.lock().unwrap())
+    }
+
+    fn restore_state(&mut self, state: &[u8]) -> Result<()> {
+        let stats: PlanesStats = sphkit::checkpoint::decode("plane counters", state)?;
+        crate::lifecycle::restore_counters("birth/death planes", &self.stats, stats, |s| {
+            (s.births.len(), s.deaths.len())
+        })
     }
 
     fn validate(&self, particles: &Particles<D>, _support: f64) -> Result<()> {

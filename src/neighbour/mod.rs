@@ -20,7 +20,7 @@ use crate::error::{Result, SphError};
 use crate::particles::Particles;
 
 /// Neighbour lists, one contiguous list per slot (empty for dead slots), each sorted by slot.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NeighbourList {
     lists: Vec<Vec<u32>>,
     generation: u64,

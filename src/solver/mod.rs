@@ -27,6 +27,7 @@
 //! is the minimum of the acoustic, viscous and force limits. Every loop is a rayon parallel loop in
 //! which each particle sums its own interactions in the sorted order of its neighbour list, so results are bitwise identical for any thread count.
 
+mod checkpoint;
 mod params;
 mod rates;
 
@@ -55,7 +56,7 @@ pub struct Timings {
     pub search: Duration,
     /// Time in [`Simulation::step`] altogether.
     pub total: Duration,
-    /// Steps taken.
+    /// Steps taken (since the simulation was built or restored from a checkpoint).
     pub steps: u64,
     /// Sum over steps of the number of integrated (adult and new-born) particles.
     pub particle_steps: u64,

@@ -1,0 +1,64 @@
+//! Checkpoints: a run's whole state in one file, so that a long run can stop and go on later
+//! with bitwise the same results as if it had never stopped.
+//!
+//! [`Simulation::write_checkpoint`](crate::Simulation::write_checkpoint) stores the particles,
+//! the neighbour lists the next step starts from, time, step and time step, each boundary's own
+//! state ([`Boundary::save_state`](crate::Boundary::save_state)) and any state of the caller's
+//! (samples, counters), all in the compact binary encoding of the `postcard` crate.
+//! [`Simulation::restore_checkpoint`](crate::Simulation::restore_checkpoint) loads them into a
+//! simulation built the same way (same kernel, materials, boundaries and solver parameters: it
+//! checks them and refuses a checkpoint of another set-up with [`SphError::Checkpoint`]).
+//!
+//! [`encode`] and [`decode`] are the encoding, public so that a boundary strategy or an
+//! application can store its own state in the same way.
+
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+
+use crate::error::{Result, SphError};
+
+/// First bytes of every checkpoint file.
+pub(crate) const MAGIC: &[u8; 8] = b"SPHKITCK";
+
+/// Version of the layout after the magic bytes; bumped whenever the stored state changes.
+pub(crate) const VERSION: u32 = 1;
+
+/// Encodes `value` in the checkpoint encoding. `what` names it in an error.
+pub fn encode<T: Serialize + ?Sized>(what: &str, value: &T) -> Result<Vec<u8>> {
+    postcard::to_allocvec(value)
+        .map_err(|e| SphError::Checkpoint { path: what.into(), reason: format!("encoding: {e}") })
+}
+
+/// Decodes what [`encode`] wrote. `what` names it in an error; trailing bytes are refused, since
+/// they mean the bytes belong to something else.
+pub fn decode<T: DeserializeOwned>(what: &str, bytes: &[u8]) -> Result<T> {
+    let (value, rest) = postcard::take_from_bytes(bytes)
+        .map_err(|e| SphError::Checkpoint { path: what.into(), reason: format!("decoding: {e}") })?;
+    if !rest.is_empty() {
+        return Err(SphError::Checkpoint {
+            path: what.into(),
+            reason: format!("{} bytes left over after decoding: written by another version?", rest.len()),
+        });
+    }
+    Ok(value)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_is_exact_and_trailing_bytes_are_refused() {
+        let v: Vec<f64> = vec![0.1, -1.0 / 3.0, f64::MIN_POSITIVE, 1e300, -0.0];
+        let bytes = encode("v", &v).unwrap();
+        let back: Vec<f64> = decode("v", &bytes).unwrap();
+        assert_eq!(
+            v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            back.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+        );
+        let mut longer = bytes.clone();
+        longer.push(7);
+        assert!(matches!(decode::<Vec<f64>>("v", &longer), Err(SphError::Checkpoint { .. })));
+        assert!(matches!(decode::<Vec<f64>>("v", &bytes[..bytes.len() - 3]), Err(SphError::Checkpoint { .. })));
+    }
+}

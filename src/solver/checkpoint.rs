@@ -1,0 +1,183 @@
+//! Writing and restoring checkpoints of a [`Simulation`] (see [`crate::checkpoint`]).
+
+use std::io::Write;
+use std::path::Path;
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+use super::{SolverParams, Timings};
+use crate::checkpoint::{decode, encode, MAGIC, VERSION};
+use crate::dim::Vector;
+use crate::error::{Result, SphError};
+use crate::kernel::Kernel;
+use crate::neighbour::NeighbourList;
+use crate::particles::Particles;
+use crate::Simulation;
+
+/// What the set-up must match for a checkpoint to be restored into it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct SetUp<const D: usize> {
+    params: SolverParams<D>,
+    /// Support and a few values of the kernel: kernels have no name, their numbers identify them.
+    kernel: [f64; 4],
+    /// Per material: name, rest density, sound speed, pairwise viscosity.
+    materials: Vec<(String, f64, f64, f64)>,
+    boundaries: Vec<String>,
+}
+
+/// The stored state.
+#[derive(Serialize, Deserialize)]
+struct State<const D: usize> {
+    set_up: SetUp<D>,
+    time: f64,
+    step: u64,
+    dt: f64,
+    particles: Particles<D>,
+    /// The lists the next step's first rates are computed with (searched before the last shift).
+    neighbours: NeighbourList,
+    /// Walls' and mothers' dummy velocities from the last force pass, which the next step's first
+    /// rates read.
+    vel_seen: Vec<Vector<D>>,
+    boundaries: Vec<Vec<u8>>,
+    user: Vec<u8>,
+}
+
+fn error(path: &Path, reason: impl Into<String>) -> SphError {
+    SphError::Checkpoint { path: path.display().to_string(), reason: reason.into() }
+}
+
+impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
+    fn set_up(&self) -> SetUp<D> {
+        let k = &self.kernel;
+        SetUp {
+            params: self.params.clone(),
+            kernel: [k.support(), k.w(0.3, 1.0), k.w(1.1, 1.0), k.dw_dr(0.7, 1.0)],
+            materials: self
+                .materials
+                .iter()
+                .map(|m| (m.name().to_string(), m.rest_density(), m.sound_speed(), m.pairwise_viscosity()))
+                .collect(),
+            boundaries: self.boundaries.iter().map(|b| b.name().to_string()).collect(),
+        }
+    }
+
+    /// Writes the whole state of the run to `path`, with `user`, the caller's own state (samples
+    /// taken so far, counters, an output series), to be handed back by
+    /// [`Simulation::restore_checkpoint`].
+    ///
+    /// The file is written beside `path` and then renamed onto it, so a run killed while writing
+    /// leaves the previous checkpoint intact.
+    pub fn write_checkpoint(&self, path: impl AsRef<Path>, user: &impl Serialize) -> Result<()> {
+        let path = path.as_ref();
+        let boundaries = self.boundaries.iter().map(|b| b.save_state()).collect::<Result<Vec<_>>>()?;
+        let state = State {
+            set_up: self.set_up(),
+            time: self.time,
+            step: self.step,
+            dt: self.dt,
+            particles: self.particles.clone(),
+            neighbours: self.neighbours.clone(),
+            vel_seen: self.vel_seen.clone(),
+            boundaries,
+            user: encode("the caller's state", user)?,
+        };
+        let body = encode(&path.display().to_string(), &state)?;
+        let mut tmp = path.as_os_str().to_owned();
+        tmp.push(".partial");
+        let tmp = std::path::PathBuf::from(tmp);
+        let write = || -> std::io::Result<()> {
+            let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+            f.write_all(MAGIC)?;
+            f.write_all(&VERSION.to_le_bytes())?;
+            f.write_all(&(D as u32).to_le_bytes())?;
+            f.write_all(&body)?;
+            f.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+            std::fs::rename(&tmp, path)
+        };
+        write().map_err(|e| error(path, e.to_string()))
+    }
+
+    /// Restores a checkpoint written by [`Simulation::write_checkpoint`] into this simulation,
+    /// which must have been built the same way (kernel, materials, boundaries in the same order,
+    /// solver parameters); returns the caller's state stored with it.
+    ///
+    /// Stepping on from here gives bitwise what the run that wrote the checkpoint would have
+    /// given. A file that is not a checkpoint, one of another dimension or version, or one of
+    /// another set-up is refused with [`SphError::Checkpoint`] naming what differs, and leaves
+    /// this simulation untouched.
+    pub fn restore_checkpoint<U: DeserializeOwned>(&mut self, path: impl AsRef<Path>) -> Result<U> {
+        let path = path.as_ref();
+        let bytes = std::fs::read(path).map_err(|e| error(path, e.to_string()))?;
+        if bytes.len() < 16 || &bytes[..8] != MAGIC {
+            return Err(error(path, "not a sphkit checkpoint"));
+        }
+        let word = |k: usize| u32::from_le_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
+        if word(8) != VERSION {
+            return Err(error(path, format!("layout version {}, this sphkit reads version {VERSION}", word(8))));
+        }
+        if word(12) as usize != D {
+            return Err(error(path, format!("written by a {}D simulation, restored into a {D}D one", word(12))));
+        }
+        let state: State<D> = decode(&path.display().to_string(), &bytes[16..])?;
+        let mine = self.set_up();
+        let theirs = &state.set_up;
+        if theirs.boundaries != mine.boundaries {
+            return Err(error(
+                path,
+                format!("boundaries {:?} in the checkpoint, {:?} here", theirs.boundaries, mine.boundaries),
+            ));
+        }
+        if theirs.materials != mine.materials {
+            return Err(error(
+                path,
+                format!("materials {:?} in the checkpoint, {:?} here", theirs.materials, mine.materials),
+            ));
+        }
+        if theirs.kernel != mine.kernel {
+            return Err(error(path, "written with another kernel"));
+        }
+        if theirs.params != mine.params {
+            return Err(error(
+                path,
+                format!("solver parameters differ:\n  checkpoint {:?}\n  here       {:?}", theirs.params, mine.params),
+            ));
+        }
+        let n = state.particles.len();
+        state.particles.check_layout(self.materials.len()).map_err(|r| error(path, r))?;
+        if state.neighbours.len() != n
+            || state.neighbours.generation() != state.particles.generation()
+            || (0..n).any(|i| state.neighbours.of(i).iter().any(|&j| j as usize >= n))
+        {
+            return Err(error(path, "neighbour lists do not fit the particles"));
+        }
+        if state.vel_seen.len() != n {
+            return Err(error(path, format!("{} dummy velocities for {n} slots", state.vel_seen.len())));
+        }
+        if state.boundaries.len() != self.boundaries.len() {
+            return Err(error(path, "one state per boundary expected"));
+        }
+        if !(state.time.is_finite() && state.dt.is_finite() && state.dt > 0.0) {
+            return Err(error(path, format!("time {} and time step {}", state.time, state.dt)));
+        }
+        let user = decode("the caller's state in the checkpoint", &state.user)?;
+        // Boundaries last among the checks: restoring one changes it, so the others must not fail.
+        let saved: Vec<Vec<u8>> = self.boundaries.iter().map(|b| b.save_state()).collect::<Result<_>>()?;
+        for k in 0..self.boundaries.len() {
+            if let Err(e) = self.boundaries[k].restore_state(&state.boundaries[k]) {
+                for (b, s) in self.boundaries.iter_mut().zip(&saved).take(k) {
+                    b.restore_state(s)?;
+                }
+                return Err(error(path, format!("boundary `{}`: {e}", self.boundaries[k].name())));
+            }
+        }
+        self.time = state.time;
+        self.step = state.step;
+        self.dt = state.dt;
+        self.particles = state.particles;
+        self.neighbours = state.neighbours;
+        self.vel_seen = state.vel_seen;
+        self.timings = Timings::default();
+        Ok(user)
+    }
+}
