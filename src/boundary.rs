@@ -133,8 +133,9 @@ pub trait Boundary<const D: usize>: Send + Sync {
         Ok(())
     }
 
-    /// Called with fresh neighbour lists. May change status, spawn and delete (the solver then
-    /// searches again before computing forces).
+    /// Called with fresh neighbour lists. May change status and values, spawn and delete; the
+    /// solver then brings the lists up to date for the spawned and deleted particles before
+    /// computing forces (a particle moved here is not searched again).
     fn after_neighbour_search(&mut self, _ctx: &mut StepContext<'_, D>, _neighbours: &NeighbourList) -> Result<()> {
         Ok(())
     }

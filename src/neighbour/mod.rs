@@ -15,6 +15,8 @@ pub use brute_force::BruteForce;
 pub use cell_list::CellList;
 pub use kd_tree::KdTreeSearch;
 
+use rayon::prelude::*;
+
 use crate::boundary::PeriodicBox;
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
@@ -67,6 +69,65 @@ impl NeighbourList {
         }
         self.generation = generation;
         &mut self.lists
+    }
+
+    /// Brings the lists up to date after the slots in `changed` were deleted or spawned (a slot
+    /// may be both: deleted and reused) while no other particle moved, giving exactly the lists
+    /// a full search would. `was_alive[i]` tells whether slot `i` held a live particle when the
+    /// lists were built (slots past its end did not exist). Each spawned particle is tested
+    /// against every live slot, so this pays only for a few changes among many particles.
+    pub(crate) fn update<const D: usize>(
+        &mut self,
+        particles: &Particles<D>,
+        support: f64,
+        periodic: &PeriodicBox<D>,
+        changed: &[usize],
+        was_alive: &[bool],
+    ) {
+        let n = particles.len();
+        self.lists.resize_with(n, Vec::new);
+        let (pos, h, alive) = (particles.pos(), particles.h(), particles.alive());
+        // Deleted (or replaced) particles leave their neighbours' lists; the relation is symmetric,
+        // so their own lists name every list they are in.
+        for &r in changed {
+            if !was_alive.get(r).copied().unwrap_or(false) {
+                continue;
+            }
+            let old = std::mem::take(&mut self.lists[r]);
+            for &j in &old {
+                let list = &mut self.lists[j as usize];
+                if let Ok(k) = list.binary_search(&(r as u32)) {
+                    list.remove(k);
+                }
+            }
+        }
+        let spawned: Vec<usize> = changed.iter().copied().filter(|&a| alive[a]).collect();
+        let found: Vec<Vec<u32>> = spawned
+            .par_iter()
+            .map(|&a| {
+                (0..n)
+                    .filter(|&j| {
+                        j != a
+                            && alive[j]
+                            && within_support(periodic.min_image(pos[a] - pos[j]).norm_squared(), h[a], h[j], support)
+                    })
+                    .map(|j| j as u32)
+                    .collect()
+            })
+            .collect();
+        for (&a, list) in spawned.iter().zip(found) {
+            for &j in &list {
+                // A spawned neighbour's own list is complete already.
+                if spawned.binary_search(&(j as usize)).is_err() {
+                    let other = &mut self.lists[j as usize];
+                    if let Err(k) = other.binary_search(&(a as u32)) {
+                        other.insert(k, a as u32);
+                    }
+                }
+            }
+            self.lists[a] = list;
+        }
+        self.generation = particles.generation();
     }
 }
 

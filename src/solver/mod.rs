@@ -405,6 +405,26 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         Ok(())
     }
 
+    /// Neighbour lists after the hooks spawned or deleted particles: updated for the changed
+    /// slots when they are few (an inlet's copies, an outlet's deaths: a handful per step among
+    /// thousands), searched afresh otherwise. Either way the lists are those of a full search.
+    fn refresh_neighbours(&mut self, before: &[(bool, u64)]) -> Result<()> {
+        let p = &self.particles;
+        let changed: Vec<usize> = (0..p.len())
+            .filter(|&i| before.get(i).is_none_or(|&(a, id)| a != p.alive()[i] || (a && id != p.id()[i])))
+            .collect();
+        // Each spawned particle is tested against every slot: past a few dozen a search is cheaper.
+        if changed.len() > 32 {
+            return self.search_neighbours();
+        }
+        let t0 = Instant::now();
+        let was_alive: Vec<bool> = before.iter().map(|b| b.0).collect();
+        let support = self.kernel.support();
+        self.neighbours.update(&self.particles, support, &self.periodic, &changed, &was_alive);
+        self.timings.search += t0.elapsed();
+        Ok(())
+    }
+
     fn wrap_positions(&mut self) {
         if self.periodic.any() {
             let pb = self.periodic;
@@ -482,9 +502,13 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 self.search_neighbours()?;
             }
         }
+        let snapshot: Vec<(bool, u64)> = {
+            let p = &self.particles;
+            p.alive().iter().zip(p.id()).map(|(&a, &id)| (a, id)).collect()
+        };
         self.run_hooks(true)?;
         if self.neighbours.generation() != self.particles.generation() {
-            self.search_neighbours()?;
+            self.refresh_neighbours(&snapshot)?;
         }
         if let Some(shift) = self.params.particle_shifting {
             self.shift_particles(shift, dt);
