@@ -1,5 +1,6 @@
 //! The lifecycle boundary runs in 1D, 2D and 3D with the same code, and the mothers' smoothing
-//! length sets the birth spacing: over 100 births the spacing along the flow is within 5 % of dx.
+//! length sets the birth spacing: over 100 births the spacing along the flow is within 5 % of dx,
+//! and exactly dx with `Inlet::with_spacing`.
 
 #[path = "../examples/cases/pipe.rs"]
 mod pipe;
@@ -14,6 +15,7 @@ use sphkit_materials::NewtonianFluid;
 fn tube<const D: usize>(
     u: f64,
     n_len: usize,
+    even: bool,
 ) -> (sphkit::Simulation<D, QuinticSpline>, std::sync::Arc<std::sync::Mutex<sphkit_boundaries::LifecycleStats>>, f64) {
     let dx = 0.1;
     let width = 7;
@@ -65,7 +67,9 @@ fn tube<const D: usize>(
                 .with_group(1),
         );
     }
-    let lc = Lifecycle::new().inlet(0, Inlet::new("in", profiles::uniform(dir * u), 1.0)).outlet(1, Outlet::new("out"));
+    let inlet = Inlet::new("in", profiles::uniform(dir * u), 1.0);
+    let inlet = if even { inlet.with_spacing(dx) } else { inlet };
+    let lc = Lifecycle::new().inlet(0, inlet).outlet(1, Outlet::new("out"));
     let stats = lc.stats();
     let mut b = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
         .material(NewtonianFluid::new(1.0, 10.0 * u, 0.01).unwrap())
@@ -85,7 +89,7 @@ fn tube<const D: usize>(
 
 fn spacing_and_balance<const D: usize>() {
     let u = 1.0;
-    let (mut sim, stats, dx) = tube::<D>(u, 8);
+    let (mut sim, stats, dx) = tube::<D>(u, 8, false);
     let mut birth_times = Vec::new();
     let mut deaths_at_100 = None;
     while birth_times.len() < 101 {
@@ -116,6 +120,46 @@ fn spacing_and_balance<const D: usize>() {
         (mass_in - mass_out).abs() <= 2.0 * per_row * dx.powi(D as i32) + 1e-12,
         "D={D}: mass in {mass_in} vs out {mass_out}"
     );
+}
+
+/// Largest gap error `| |x_original − x_copy| − dx |` over `births` births in the 1D tube, and
+/// the step's travel `u dt`.
+fn copy_gaps(even: bool, births: usize) -> (f64, f64) {
+    let u = 1.0;
+    let (mut sim, stats, dx) = tube::<1>(u, 8, even);
+    let mut worst: f64 = 0.0;
+    let mut seen = 0;
+    while seen < births {
+        let next_id = sim.particles().next_id();
+        sim.step().unwrap();
+        if stats.lock().unwrap().inlets[0].step_count == 0 {
+            continue;
+        }
+        seen += 1;
+        let p = sim.particles();
+        let copy = p.alive_indices().find(|&i| p.id()[i] >= next_id).expect("a copy was born");
+        // The original: the adult that started from the same initial position, nearest the copy.
+        let original = p
+            .alive_indices()
+            .filter(|&i| p.status()[i] == LifeStatus::Adult && p.init_pos()[i] == p.init_pos()[copy])
+            .min_by(|&a, &b| p.pos()[a][0].total_cmp(&p.pos()[b][0]))
+            .expect("the original");
+        worst = worst.max(((p.pos()[original][0] - p.pos()[copy][0]) - dx).abs());
+    }
+    (worst, u * sim.dt())
+}
+
+#[test]
+fn births_with_a_spacing_are_exactly_that_far_apart() {
+    let (even, travel) = copy_gaps(true, 40);
+    let (plain, _) = copy_gaps(false, 40);
+    println!(
+        "gap error over 40 births: {even:.2e} with the spacing, {plain:.2e} without (a step's travel {travel:.2e})"
+    );
+    // At the initial position the copy starts up to a step's travel too far behind (2.3 % of dx
+    // here); with the spacing it starts exactly dx behind.
+    assert!(plain > 0.2 * travel, "without the spacing the gaps should scatter: {plain:.2e}");
+    assert!(even < 1e-9, "with the spacing the gap is dx to {even:.2e}");
 }
 
 #[test]

@@ -55,6 +55,8 @@ pub struct Inlet<const D: usize> {
     pub velocity: VelocityFn<D>,
     /// Reference density of the inlet fluid (validated; copies take their original's density).
     pub density: f64,
+    /// Birth spacing along the flow, if set: see [`Inlet::with_spacing`].
+    pub spacing: Option<f64>,
 }
 
 /// One outlet: the killers that carry its group tag.
@@ -68,7 +70,21 @@ pub struct Outlet {
 impl<const D: usize> Inlet<D> {
     /// An inlet with the given prescribed velocity and fresh-copy density.
     pub fn new(name: &str, velocity: VelocityFn<D>, density: f64) -> Self {
-        Self { name: name.into(), velocity, density }
+        Self { name: name.into(), velocity, density, spacing: None }
+    }
+
+    /// Keeps the births exactly `spacing` apart along the flow. Contact with the mothers is
+    /// checked once per step, so a new-born loses it up to one step's travel past the point
+    /// where it is `spacing` from its initial position, and a copy at the initial position
+    /// starts that much too far behind it: the rows of new-borns are spaced unevenly by up to
+    /// `|v| dt` (2 % of the spacing in the laminar step), and the density of the fluid they
+    /// become carries that unevenness as pressure noise at the inlet. With a spacing the copy
+    /// starts `spacing` behind its original instead, ahead of the initial position by the
+    /// overshoot, as long as that is less than one step's travel; otherwise (a prescribed
+    /// velocity oblique to the mothers, say) it starts at the initial position, as in the paper.
+    pub fn with_spacing(mut self, spacing: f64) -> Self {
+        self.spacing = Some(spacing);
+        self
     }
 }
 
@@ -299,11 +315,19 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             let k = self.inlet_index(g).expect("checked above");
             let inlet = &self.inlets[k].1;
             let x0 = particles.init_pos()[i];
+            let travel = particles.pos()[i] - x0;
+            let s = travel.norm();
+            let step_travel = particles.vel()[i].norm() * ctx.dt;
+            let start = match inlet.spacing {
+                Some(a) if s > a && s - a <= step_travel => x0 + travel * ((s - a) / s),
+                _ => x0,
+            };
             // The copy takes the original's density (≈ the inlet density a dx downstream): a copy at
             // the rest density would open a pressure hole at the inlet at every birth.
             let rho = particles.rho()[i];
-            let copy = ParticleInit::new(x0, particles.mass()[i], rho, particles.h()[i])
-                .with_velocity((inlet.velocity)(&x0, ctx.time))
+            let copy = ParticleInit::new(start, particles.mass()[i], rho, particles.h()[i])
+                .with_init_pos(x0)
+                .with_velocity((inlet.velocity)(&start, ctx.time))
                 .with_status(LifeStatus::NewBorn)
                 .with_material(particles.material()[i])
                 .with_group(g);

@@ -140,6 +140,9 @@ pub struct Config {
     /// Sound speed over the mean inlet velocity: 15 by default (ten times the laminar
     /// centreline velocity; Mach 0.1 also for the faster jet over the recirculation at high Re).
     pub sound: f64,
+    /// Births exactly a spacing apart ([`Inlet::with_spacing`]) instead of at the initial
+    /// position up to a step's travel late.
+    pub even_births: bool,
     /// Simulated time in units of h/U.
     pub t_end: f64,
     /// Start of the time average of the near-wall velocity.
@@ -170,6 +173,7 @@ impl Config {
             summation_relaxation: 0.1,
             background: 0.0,
             sound: 15.0,
+            even_births: false,
             t_end: 2.0 * length,
             t_average: length,
         }
@@ -194,6 +198,7 @@ impl Config {
             summation_relaxation: 0.0,
             background: 0.0,
             sound: 15.0,
+            even_births: false,
             t_end: 40.0,
             t_average: 20.0,
         }
@@ -352,7 +357,14 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
         inits.push(ParticleInit::new(x, m, rho0, 0.3 * dx).with_status(LifeStatus::Killer).with_group(1));
     }
     let lc = Lifecycle::new()
-        .inlet(0, Inlet::new("inlet", velocity, rho0))
+        .inlet(0, {
+            let inlet = Inlet::new("inlet", velocity, rho0);
+            if cfg.even_births {
+                inlet.with_spacing(dx)
+            } else {
+                inlet
+            }
+        })
         .outlet(1, Outlet::new("outlet").with_pressure(cfg.background * rho0 * U_MEAN * U_MEAN));
     let u_max = cfg.u_max();
     let mut params = SolverParams {
