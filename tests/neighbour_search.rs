@@ -133,3 +133,66 @@ fn too_small_periodic_box_is_an_error() {
         assert!(err.to_string().contains("twice the interaction radius"), "{err}");
     }
 }
+
+/// Moves every particle by a random step of up to `step` per axis plus a drift of `step` along
+/// the first axis, forwards in the lower half of the box and backwards in the upper half (or the
+/// left half in 1D), so that pairs across the middle close in at twice the speed of either
+/// particle; wrapped into `pb`.
+fn counterflow<const D: usize>(p: &mut Particles<D>, rng: &mut Rng, step: f64, pb: &PeriodicBox<D>) {
+    for x in p.pos_mut() {
+        let side = if x[D - 1] < 0.5 { 1.0 } else { -1.0 };
+        let mut d = Vector::<D>::from_fn(|_, _| 0.5 * step * (2.0 * rng.next() - 1.0));
+        d[0] += side * step;
+        *x = pb.wrap(*x + d);
+    }
+}
+
+/// The cell list's kept candidate lists (its skin) follow moving particles, spawns, deletions,
+/// slot reuse and re-sorts of the store exactly: after every move its lists are brute force's,
+/// while most searches only filter the candidates.
+fn kept_lists_follow_motion<const D: usize>(pb: PeriodicBox<D>, label: &str) {
+    let n = [0, 150, 400, 800][D];
+    let mut p = random_set::<D>(n, 1.0, (0.04, 0.08), 11 + D as u64);
+    let mut rng = Rng(77 + D as u64);
+    let mut cell = CellList::<D>::new();
+    let mut filtered_only = 0;
+    let steps = 120;
+    for step in 0..steps {
+        counterflow(&mut p, &mut rng, 0.002, &pb);
+        if step % 7 == 3 {
+            // Deletions free slots that the spawns reuse, leave empty, or outgrow.
+            let (deletions, spawns) = if step % 14 == 3 { (3, 1) } else { (1, 3) };
+            for _ in 0..deletions {
+                let alive: Vec<usize> = p.alive_indices().collect();
+                p.delete(alive[(rng.next() * alive.len() as f64) as usize]).unwrap();
+            }
+            for _ in 0..spawns {
+                let x = pb.wrap(Vector::<D>::from_fn(|_, _| rng.next()));
+                p.spawn(ParticleInit::new(x, 1.0, 1.0, 0.04 + 0.04 * rng.next())).unwrap();
+            }
+        }
+        if step % 25 == 24 {
+            let mut order: Vec<usize> = p.alive_indices().collect();
+            order.reverse();
+            p.reorder(&order).unwrap();
+        }
+        let builds = cell.candidate_builds();
+        let got = lists(&mut cell, &p, 2.0, &pb);
+        if cell.candidate_builds() == builds {
+            filtered_only += 1;
+        }
+        let reference = lists(&mut BruteForce, &p, 2.0, &pb);
+        for i in 0..p.len() {
+            assert_eq!(got.of(i), reference.of(i), "{label}: search {step}, particle {i}");
+        }
+    }
+    assert!(filtered_only >= steps / 2, "{label}: only {filtered_only} of {steps} searches kept the candidate lists");
+}
+
+#[test]
+fn kept_candidate_lists_follow_moving_particles() {
+    kept_lists_follow_motion::<1>(PeriodicBox::none(), "1D open");
+    kept_lists_follow_motion::<2>(PeriodicBox::none(), "2D open");
+    kept_lists_follow_motion::<2>(periodic_box::<2>(1.0, [true, false]), "2D, axis 0 periodic");
+    kept_lists_follow_motion::<3>(periodic_box::<3>(1.0, [true; 3]), "3D all periodic");
+}

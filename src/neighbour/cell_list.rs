@@ -1,6 +1,6 @@
 use rayon::prelude::*;
 
-use super::{check_box, for_each_index, within_support, NeighbourList, NeighbourSearch};
+use super::{check_box, for_each_index, replace_slots, within_support, NeighbourList, NeighbourSearch};
 use crate::boundary::PeriodicBox;
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
@@ -19,8 +19,21 @@ use crate::particles::Particles;
 /// Cells are stored densely while their number is of the order of the particle count; a sparse
 /// domain (a long thin vessel in a large bounding box, one stray particle far away) switches to a
 /// sorted list of occupied cells looked up by binary search, so memory stays O(N).
-#[derive(Debug, Clone, Default)]
+///
+/// **Skin (Verlet lists).** With a skin (the default, [`CellList::DEFAULT_SKIN`] of the
+/// interaction radius), the cells are searched with the radius widened by the skin, and the
+/// candidate lists are kept while no particle has moved more than half the skin since they were
+/// built (particles spawned or deleted in between are inserted and removed, as the solver's own
+/// update does). Each search then only filters the kept candidates by the pair rule at the
+/// present positions: the lists are exactly those of a search from scratch, in the same order,
+/// so results stay bitwise as without the skin, at a fraction of the cost while particles move
+/// little per step. [`CellList::with_skin`]`(0.0)` searches from scratch every time.
+#[derive(Debug, Clone)]
 pub struct CellList<const D: usize> {
+    /// Skin as a fraction of the interaction radius (0: no candidate lists kept).
+    skin: f64,
+    /// The kept candidate lists.
+    verlet: Verlet<D>,
     /// Live slots sorted by cell key.
     sorted: Vec<usize>,
     /// Dense mode: start of each cell in `sorted` (length cells + 1). Empty in sparse mode.
@@ -38,6 +51,34 @@ pub struct CellList<const D: usize> {
     /// That order, computed when first asked for after a search.
     order: std::sync::OnceLock<Vec<usize>>,
 }
+
+impl<const D: usize> Default for CellList<D> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Candidate (Verlet) lists: every pair whose reference positions lie within `radius`, each list
+/// sorted by slot. A particle's reference position is where it was when the lists were built (or
+/// when it was spawned), so a pair outside them is still farther apart than `radius` minus the
+/// two displacements since.
+#[derive(Debug, Clone, Default)]
+struct Verlet<const D: usize> {
+    /// Whether the lists describe the particles (false before the first build).
+    built: bool,
+    lists: Vec<Vec<u32>>,
+    reference: Vec<crate::dim::Vector<D>>,
+    /// (alive, id) of each slot at the last search, to find the slots spawned or deleted since.
+    slots: Vec<(bool, u64)>,
+    radius: f64,
+    periodic: Option<PeriodicBox<D>>,
+    /// Times the lists were built from the cells.
+    builds: u64,
+}
+
+/// More changed slots than this since the last search and the lists are rebuilt: each spawned
+/// particle is tested against every slot.
+const MAX_UPDATES: usize = 32;
 
 /// Cells searched on either side of a particle's own cell, each half an interaction radius wide.
 const REACH: i64 = 2;
@@ -95,9 +136,42 @@ impl<const D: usize> Grid<D> {
 }
 
 impl<const D: usize> CellList<D> {
-    /// An empty cell list.
+    /// The default skin, as a fraction of the interaction radius.
+    pub const DEFAULT_SKIN: f64 = 0.1;
+
+    /// An empty cell list with the default skin.
     pub fn new() -> Self {
-        Self::default()
+        Self::with_skin(Self::DEFAULT_SKIN)
+    }
+
+    /// An empty cell list keeping candidate lists with this skin, as a fraction of the
+    /// interaction radius (0 searches from scratch every time; negative or non-finite values
+    /// count as 0). On a periodic axis the widened radius is held below half the box.
+    pub fn with_skin(skin: f64) -> Self {
+        Self {
+            skin: if skin.is_finite() && skin > 0.0 { skin } else { 0.0 },
+            verlet: Verlet::default(),
+            sorted: Vec::new(),
+            dense_start: Vec::new(),
+            sparse_keys: Vec::new(),
+            sparse_start: Vec::new(),
+            pairs: Vec::new(),
+            sorted_pos: Vec::new(),
+            sorted_h: Vec::new(),
+            order_grid: None,
+            order: std::sync::OnceLock::new(),
+        }
+    }
+
+    /// The skin, as a fraction of the interaction radius.
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// How many times the candidate lists were built from the cells (every other search only
+    /// filtered them); 0 without a skin.
+    pub fn candidate_builds(&self) -> u64 {
+        self.verlet.builds
     }
 
     /// Slots (in `sorted`) of the cells with keys `lo..=hi`.
@@ -156,33 +230,21 @@ impl<const D: usize> CellList<D> {
     }
 }
 
-impl<const D: usize> NeighbourSearch<D> for CellList<D> {
-    fn name(&self) -> &str {
-        "cell-list"
-    }
-
-    fn search(
+impl<const D: usize> CellList<D> {
+    /// Sorts the live particles into cells at least `radius / REACH` wide over `lo..hi`.
+    fn sort_into_cells(
         &mut self,
         particles: &Particles<D>,
-        support: f64,
+        lo: [f64; D],
+        hi: [f64; D],
+        radius: f64,
         periodic: &PeriodicBox<D>,
-        out: &mut NeighbourList,
-    ) -> Result<()> {
-        let rc = support * particles.max_h();
-        check_box(periodic, rc)?;
-        let lists = out.prepare(particles.len(), particles.generation());
-        if particles.n_alive() == 0 {
-            self.sorted.clear();
-            self.order_grid = None;
-            return Ok(());
-        }
-        let (lo, hi) = Self::bounds(particles);
-        let grid = Self::build_grid(lo, hi, rc, REACH, periodic)?;
-        self.order_grid = Some(Self::build_grid(lo, hi, rc, 1, periodic)?);
-        self.order = std::sync::OnceLock::new();
+    ) -> Result<Grid<D>> {
+        let grid = Self::build_grid(lo, hi, radius, REACH, periodic)?;
         let pos = particles.pos();
-        let mut pairs: Vec<(u64, usize)> =
-            particles.alive_indices().map(|i| (grid.key(&grid.coords(&pos[i])), i)).collect();
+        let mut pairs = std::mem::take(&mut self.pairs);
+        pairs.clear();
+        pairs.extend(particles.alive_indices().map(|i| (grid.key(&grid.coords(&pos[i])), i)));
         pairs.par_sort_unstable();
         self.sorted.clear();
         self.sorted.extend(pairs.iter().map(|p| p.1));
@@ -209,13 +271,25 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
             self.sparse_start.push(pairs.len());
         }
         self.pairs = pairs;
-        let (h, alive) = (particles.h(), particles.alive());
+        let h = particles.h();
         self.sorted_pos.clear();
         self.sorted_pos.extend(self.sorted.iter().map(|&j| pos[j]));
         self.sorted_h.clear();
         self.sorted_h.extend(self.sorted.iter().map(|&j| h[j]));
+        Ok(grid)
+    }
 
-        let this = &*self;
+    /// Fills `lists[i]` of each live `i` with the particles in the cells around it that `accept`
+    /// (squared minimum-image distance, `h_i`, `h_j`), sorted by slot.
+    fn scan(
+        &self,
+        grid: &Grid<D>,
+        particles: &Particles<D>,
+        periodic: &PeriodicBox<D>,
+        lists: &mut [Vec<u32>],
+        accept: impl Fn(f64, f64, f64) -> bool + Sync,
+    ) {
+        let (pos, h, alive) = (particles.pos(), particles.h(), particles.alive());
         let wraps = periodic.any();
         lists.par_iter_mut().enumerate().for_each(|(i, list)| {
             if !alive[i] {
@@ -244,13 +318,13 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
                 let (a, b) = runs[idx[0]];
                 cell[0] = a;
                 let key = grid.key(&cell);
-                let range = this.keys_range(key, key + (b - a));
+                let range = self.keys_range(key, key + (b - a));
                 let (xs, hs, slots) =
-                    (&this.sorted_pos[range.clone()], &this.sorted_h[range.clone()], &this.sorted[range]);
+                    (&self.sorted_pos[range.clone()], &self.sorted_h[range.clone()], &self.sorted[range]);
                 for ((xj, &hj), &j) in xs.iter().zip(hs).zip(slots) {
                     let d = xi - xj;
                     let r2 = if wraps { periodic.min_image(d).norm_squared() } else { d.norm_squared() };
-                    if within_support(r2, hi, hj, support) && j != i {
+                    if accept(r2, hi, hj) && j != i {
                         list.push(j as u32);
                     }
                 }
@@ -260,6 +334,155 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
             // ascending runs, which the stable sort merges in about linear time.
             list.sort();
         });
+    }
+
+    /// The interaction radius widened by the skin, held below half of every periodic box length
+    /// (so that a minimum image stays the only image within it).
+    fn widened(&self, rc: f64, periodic: &PeriodicBox<D>) -> f64 {
+        let mut radius = rc * (1.0 + self.skin);
+        for k in 0..D {
+            if periodic.axes[k] {
+                radius = radius.min(0.5 * periodic.length(k));
+            }
+        }
+        radius
+    }
+
+    /// Brings the candidate lists up to date with the slots spawned or deleted since the last
+    /// search and tells whether they still hold every pair within `rc`: false when they were
+    /// never built, the box or the radius changed, too many slots changed, or some particle moved
+    /// half the skin. The lists are left inconsistent only when the answer is false.
+    fn keep_candidates(&mut self, particles: &Particles<D>, rc: f64, periodic: &PeriodicBox<D>) -> bool {
+        let v = &mut self.verlet;
+        let n = particles.len();
+        if !v.built || v.periodic != Some(*periodic) || rc >= v.radius || n < v.slots.len() {
+            return false;
+        }
+        let (pos, alive, id) = (particles.pos(), particles.alive(), particles.id());
+        let changed: Vec<usize> = (0..n)
+            .filter(|&i| {
+                let was = v.slots.get(i).copied().unwrap_or((false, 0));
+                was.0 != alive[i] || (was.0 && was.1 != id[i])
+            })
+            .collect();
+        if changed.len() > MAX_UPDATES {
+            return false;
+        }
+        v.lists.resize_with(n, Vec::new);
+        v.reference.resize(n, crate::dim::Vector::<D>::zeros());
+        v.slots.resize(n, (false, 0));
+        // Spawned particles are placed at their present positions before any is tested, so that
+        // two spawned together see each other; the relation (one radius for all pairs) is
+        // symmetric.
+        for &a in &changed {
+            if alive[a] {
+                v.reference[a] = pos[a];
+            }
+        }
+        let r2max = v.radius * v.radius;
+        let (reference, slots) = (&v.reference, &v.slots);
+        replace_slots(
+            &mut v.lists,
+            &changed,
+            |r| slots[r].0,
+            alive,
+            |a, j| periodic.min_image(reference[a] - reference[j]).norm_squared() < r2max,
+        );
+        for &i in &changed {
+            v.slots[i] = (alive[i], id[i]);
+        }
+        // A pair missing from the lists was at least `radius` apart at its reference positions,
+        // so it is still farther apart than `rc` while each particle has moved less than half of
+        // `radius - rc` (with a margin for rounding).
+        let reference = &v.reference;
+        let d2 = (0..n)
+            .into_par_iter()
+            .filter(|&i| alive[i])
+            .map(|i| periodic.min_image(pos[i] - reference[i]).norm_squared())
+            .reduce(|| 0.0, f64::max);
+        let allowed = 0.5 * (v.radius - rc) * (1.0 - 1e-9);
+        d2 < allowed * allowed
+    }
+}
+
+impl<const D: usize> NeighbourSearch<D> for CellList<D> {
+    fn name(&self) -> &str {
+        "cell-list"
+    }
+
+    fn search(
+        &mut self,
+        particles: &Particles<D>,
+        support: f64,
+        periodic: &PeriodicBox<D>,
+        out: &mut NeighbourList,
+    ) -> Result<()> {
+        let rc = support * particles.max_h();
+        check_box(periodic, rc)?;
+        let n = particles.len();
+        if particles.n_alive() == 0 {
+            out.prepare(n, particles.generation());
+            self.sorted.clear();
+            self.order_grid = None;
+            self.verlet.built = false;
+            return Ok(());
+        }
+        let (lo, hi) = Self::bounds(particles);
+        self.order_grid = Some(Self::build_grid(lo, hi, rc, 1, periodic)?);
+        self.order = std::sync::OnceLock::new();
+        let radius = self.widened(rc, periodic);
+        if radius <= rc {
+            self.verlet.built = false;
+            let grid = self.sort_into_cells(particles, lo, hi, rc, periodic)?;
+            let lists = out.prepare(n, particles.generation());
+            self.scan(&grid, particles, periodic, lists, |r2, hi, hj| within_support(r2, hi, hj, support));
+            return Ok(());
+        }
+        if !self.keep_candidates(particles, rc, periodic) {
+            self.verlet.built = false;
+            let grid = self.sort_into_cells(particles, lo, hi, radius, periodic)?;
+            let mut lists = std::mem::take(&mut self.verlet.lists);
+            lists.resize_with(n, Vec::new);
+            for l in &mut lists {
+                l.clear();
+            }
+            let r2max = radius * radius;
+            self.scan(&grid, particles, periodic, &mut lists, |r2, _, _| r2 < r2max);
+            let (alive, id) = (particles.alive(), particles.id());
+            self.verlet = Verlet {
+                built: true,
+                lists,
+                reference: particles.pos().to_vec(),
+                slots: alive.iter().zip(id).map(|(&a, &i)| (a, i)).collect(),
+                radius,
+                periodic: Some(*periodic),
+                builds: self.verlet.builds + 1,
+            };
+        }
+        // The pair rule applied to the candidates, in their (slot) order: exactly the lists of a
+        // search from scratch.
+        let (pos, h, alive) = (particles.pos(), particles.h(), particles.alive());
+        let wraps = periodic.any();
+        let candidates = &self.verlet.lists;
+        let lists = out.prepare(n, particles.generation());
+        lists.par_iter_mut().enumerate().for_each(|(i, list)| {
+            if !alive[i] {
+                return;
+            }
+            let (xi, hi) = (pos[i], h[i]);
+            for &j in &candidates[i] {
+                let d = xi - pos[j as usize];
+                let r2 = if wraps { periodic.min_image(d).norm_squared() } else { d.norm_squared() };
+                if within_support(r2, hi, h[j as usize], support) {
+                    list.push(j);
+                }
+            }
+        });
+        // `cell_order` reads the present positions.
+        self.sorted.clear();
+        self.sorted.extend(particles.alive_indices());
+        self.sorted_pos.clear();
+        self.sorted_pos.extend(self.sorted.iter().map(|&j| pos[j]));
         Ok(())
     }
 

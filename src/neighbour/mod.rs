@@ -87,47 +87,57 @@ impl NeighbourList {
         let n = particles.len();
         self.lists.resize_with(n, Vec::new);
         let (pos, h, alive) = (particles.pos(), particles.h(), particles.alive());
-        // Deleted (or replaced) particles leave their neighbours' lists; the relation is symmetric,
-        // so their own lists name every list they are in.
-        for &r in changed {
-            if !was_alive.get(r).copied().unwrap_or(false) {
-                continue;
-            }
-            let old = std::mem::take(&mut self.lists[r]);
-            for &j in &old {
-                let list = &mut self.lists[j as usize];
-                if let Ok(k) = list.binary_search(&(r as u32)) {
-                    list.remove(k);
-                }
-            }
-        }
-        let spawned: Vec<usize> = changed.iter().copied().filter(|&a| alive[a]).collect();
-        let found: Vec<Vec<u32>> = spawned
-            .par_iter()
-            .map(|&a| {
-                (0..n)
-                    .filter(|&j| {
-                        j != a
-                            && alive[j]
-                            && within_support(periodic.min_image(pos[a] - pos[j]).norm_squared(), h[a], h[j], support)
-                    })
-                    .map(|j| j as u32)
-                    .collect()
-            })
-            .collect();
-        for (&a, list) in spawned.iter().zip(found) {
-            for &j in &list {
-                // A spawned neighbour's own list is complete already.
-                if spawned.binary_search(&(j as usize)).is_err() {
-                    let other = &mut self.lists[j as usize];
-                    if let Err(k) = other.binary_search(&(a as u32)) {
-                        other.insert(k, a as u32);
-                    }
-                }
-            }
-            self.lists[a] = list;
-        }
+        replace_slots(
+            &mut self.lists,
+            changed,
+            |r| was_alive.get(r).copied().unwrap_or(false),
+            alive,
+            |a, j| within_support(periodic.min_image(pos[a] - pos[j]).norm_squared(), h[a], h[j], support),
+        );
         self.generation = particles.generation();
+    }
+}
+
+/// Brings the lists of a symmetric pair relation up to date after the slots in `changed`
+/// (ascending) were deleted or spawned (a slot may be both: deleted and reused): each slot that
+/// held a particle (`was_alive`) leaves the lists its own list names, and each live one gets the
+/// live slots `j` with `pair(a, j)`, tested against every slot, and joins their lists.
+pub(crate) fn replace_slots(
+    lists: &mut [Vec<u32>],
+    changed: &[usize],
+    was_alive: impl Fn(usize) -> bool,
+    alive: &[bool],
+    pair: impl Fn(usize, usize) -> bool + Sync,
+) {
+    for &r in changed {
+        if !was_alive(r) {
+            continue;
+        }
+        let old = std::mem::take(&mut lists[r]);
+        for &j in &old {
+            let list = &mut lists[j as usize];
+            if let Ok(k) = list.binary_search(&(r as u32)) {
+                list.remove(k);
+            }
+        }
+    }
+    let spawned: Vec<usize> = changed.iter().copied().filter(|&a| alive[a]).collect();
+    let n = lists.len();
+    let found: Vec<Vec<u32>> = spawned
+        .par_iter()
+        .map(|&a| (0..n).filter(|&j| j != a && alive[j] && pair(a, j)).map(|j| j as u32).collect())
+        .collect();
+    for (&a, list) in spawned.iter().zip(found) {
+        for &j in &list {
+            // A spawned neighbour's own list is complete already.
+            if spawned.binary_search(&(j as usize)).is_err() {
+                let other = &mut lists[j as usize];
+                if let Err(k) = other.binary_search(&(a as u32)) {
+                    other.insert(k, a as u32);
+                }
+            }
+        }
+        lists[a] = list;
     }
 }
 
