@@ -261,7 +261,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         sim.run_until(t)?;
         let (m_in, m_out) = {
             let s = stats.lock().unwrap();
-            (s.inlets[0].total_mass, s.outlets.iter().map(|o| o.total_mass).collect::<Vec<_>>())
+            (s.inlets[0].net_mass(), s.outlets.iter().map(|o| o.total_mass).collect::<Vec<_>>())
         };
         let to_q = |dm: f64| dm / carotid::RHO / cfg.every;
         let p = sim.particles();
@@ -457,6 +457,13 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         v_out * cfg.every * 1e-3,
         per_outlet.join(", "),
         samples.last().map_or(0, |s| s.fluid)
+    );
+    let inlet = stats.lock().unwrap().inlets[0];
+    println!(
+        "  births {}, flowed back through the inlet (adults behind the new-borns' start row) {} ({:.3} mL)",
+        inlet.total_count,
+        inlet.backflow_count,
+        inlet.backflow_mass / carotid::RHO * 1e-3
     );
     let ok = leaked == 0 && volumes.iter().all(|&v| v > 0.0) && !pressure.is_empty();
     let split: Vec<String> =

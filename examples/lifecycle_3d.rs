@@ -157,7 +157,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let fig = args.out.join("pipe_steady.png");
     side_view(&sim, dx, args.length, &fig)?;
     let (w0, w1) = (window.unwrap(), stats.lock().unwrap().clone());
-    let mass_in = w1.inlets[0].total_mass - w0.inlets[0].total_mass;
+    let mass_in = w1.inlets[0].net_mass() - w0.inlets[0].net_mass();
     let mass_out = w1.outlets[0].total_mass - w0.outlets[0].total_mass;
     let imbalance = (mass_in - mass_out).abs() / mass_in;
     let centre = centre_sum / centre_n.max(1) as f64;

@@ -11,14 +11,19 @@ use sphkit_kernels::QuinticSpline;
 use sphkit_materials::NewtonianFluid;
 
 /// A tube along axis 0 with uniform inflow `u`, pre-filled, open (no walls) across; in 2D and 3D
-/// the transverse axes are periodic so that the tube is an infinite slab.
+/// the transverse axes are periodic so that the tube is an infinite slab. `strays`: extra
+/// adults at rest, each at `(x, s)`: `x` along the tube, `s` across it from the middle of the
+/// middle transverse cell (away from the periodic faces, whose cross-sections must match;
+/// ignored in 1D).
 fn tube<const D: usize>(
     u: f64,
     n_len: usize,
     even: bool,
+    strays: &[(f64, f64)],
 ) -> (sphkit::Simulation<D, QuinticSpline>, std::sync::Arc<std::sync::Mutex<sphkit_boundaries::LifecycleStats>>, f64) {
     let dx = 0.1;
-    let width = 7;
+    // Nine cells across with strays, so that one off the middle cell stays clear of the faces.
+    let width = if strays.is_empty() { 7 } else { 9 };
     let mut inits = Vec::new();
     let mut dir = Vector::<D>::zeros();
     dir[0] = 1.0;
@@ -67,6 +72,13 @@ fn tube<const D: usize>(
                 .with_group(1),
         );
     }
+    for &(s, across) in strays {
+        let mut x = at(s, &cells[cells.len() / 2]);
+        if D > 1 {
+            x[1] += across;
+        }
+        inits.push(ParticleInit::new(x, dx.powi(D as i32), 1.0, dx));
+    }
     let inlet = Inlet::new("in", profiles::uniform(dir * u), 1.0);
     let inlet = if even { inlet.with_spacing(dx) } else { inlet };
     let lc = Lifecycle::new().inlet(0, inlet).outlet(1, Outlet::new("out"));
@@ -89,7 +101,7 @@ fn tube<const D: usize>(
 
 fn spacing_and_balance<const D: usize>() {
     let u = 1.0;
-    let (mut sim, stats, dx) = tube::<D>(u, 8, false);
+    let (mut sim, stats, dx) = tube::<D>(u, 8, false, &[]);
     let mut birth_times = Vec::new();
     let mut deaths_at_100 = None;
     while birth_times.len() < 101 {
@@ -126,7 +138,7 @@ fn spacing_and_balance<const D: usize>() {
 /// the step's travel `u dt`.
 fn copy_gaps(even: bool, births: usize) -> (f64, f64) {
     let u = 1.0;
-    let (mut sim, stats, dx) = tube::<1>(u, 8, even);
+    let (mut sim, stats, dx) = tube::<1>(u, 8, even, &[]);
     let mut worst: f64 = 0.0;
     let mut seen = 0;
     while seen < births {
@@ -177,6 +189,50 @@ fn lifecycle_3d_birth_spacing_and_balance() {
     spacing_and_balance::<3>();
 }
 
+/// An adult that has drifted back across the inlet (at x = 0, halfway between the last mothers
+/// and the new-borns, which start a spacing from them) has flowed out through it. Deleted at
+/// the first step and counted as backflow: a stray a fifth of a spacing behind the inlet, and
+/// one a spacing behind it, which in 2D sits in a gap of the mothers' lattice, 0.71 spacings
+/// from the nearest. Left alone: one a tenth of a spacing in front of the inlet, nearer to the
+/// mothers than the new-borns start but on the fluid's side. The mass of the fluid stays what
+/// came in less what went out.
+fn backflow<const D: usize>() {
+    let (mut sim, stats, dx) = tube::<D>(1.0, 8, false, &[(-0.02, 0.0), (0.01, 0.0), (-0.1, 0.05)]);
+    let m = dx.powi(D as i32);
+    let fluid_mass = |sim: &sphkit::Simulation<D, QuinticSpline>| {
+        let p = sim.particles();
+        p.alive_indices().filter(|&i| p.status()[i].is_fluid_like()).map(|i| p.mass()[i]).sum::<f64>()
+    };
+    let m0 = fluid_mass(&sim);
+    let stray = |sim: &sphkit::Simulation<D, QuinticSpline>, x: f64| {
+        let p = sim.particles();
+        p.alive_indices().any(|i| p.status()[i] == LifeStatus::Adult && (p.pos()[i][0] - x).abs() < 0.01 * dx)
+    };
+    sim.step().unwrap();
+    let first = stats.lock().unwrap().inlets[0];
+    assert_eq!(first.backflow_count, 2, "D={D}: two stray adults are behind the inlet");
+    assert!((first.backflow_mass - 2.0 * m).abs() < 1e-15);
+    assert!(!stray(&sim, -0.02) && !stray(&sim, -0.1) && stray(&sim, 0.01), "D={D}: the wrong strays flowed out");
+    // 30 rows through: the tube's 8 spacings of fluid renewed more than three times.
+    let row = 9usize.pow(D as u32 - 1);
+    while stats.lock().unwrap().inlets[0].total_count < 30 * row {
+        sim.step().unwrap();
+    }
+    let s = stats.lock().unwrap().inlets[0];
+    let out = stats.lock().unwrap().outlets[0].net_mass();
+    println!("D={D}: {} births, backflow {} ({:.2e}), out {out:.3}", s.total_count, s.backflow_count, s.backflow_mass);
+    // The stray in front of the inlet may yet be pushed back across it; no fresh adult is.
+    assert!(s.backflow_count <= 3, "D={D}: {} adults flowed back", s.backflow_count);
+    let balance = m0 + s.net_mass() - out - fluid_mass(&sim);
+    assert!(balance.abs() < 1e-9, "D={D}: fluid mass off by {balance:e}");
+}
+
+#[test]
+fn adults_behind_the_inlet_flow_out_through_it() {
+    backflow::<1>();
+    backflow::<2>();
+}
+
 #[test]
 fn lifecycle_3d_pipe_flows_through() {
     let (mut sim, stats) = pipe::build(4, 2.0, false).unwrap();
@@ -197,7 +253,7 @@ fn lifecycle_3d_pipe_flows_through() {
         }
     }
     let (w0, w1) = (window.unwrap(), stats.lock().unwrap().clone());
-    let mass_in = w1.inlets[0].total_mass - w0.inlets[0].total_mass;
+    let mass_in = w1.inlets[0].net_mass() - w0.inlets[0].net_mass();
     let mass_out = w1.outlets[0].total_mass - w0.outlets[0].total_mass;
     let late = &counts[8..];
     let (mn, mx) = (late.iter().min().unwrap(), late.iter().max().unwrap());

@@ -106,7 +106,7 @@ fn y_bifurcation_lifecycle_serves_both_outlets() {
     }
     let w0 = window_start.unwrap();
     let w1 = stats.lock().unwrap().clone();
-    let mass_in = w1.inlets[0].total_mass - w0.inlets[0].total_mass;
+    let mass_in = w1.inlets[0].net_mass() - w0.inlets[0].net_mass();
     let out: Vec<f64> = (0..2).map(|k| w1.outlets[k].total_mass - w0.outlets[k].total_mass).collect();
     println!(
         "bifurcation, lifecycle: mass in {mass_in:.3}, out upper {:.3}, lower {:.3}, escaped {escaped}, deaths {} + {}",

@@ -19,6 +19,11 @@ pub struct FlowCounter {
     pub total_mass: f64,
     /// Particles that started dying at this outlet since the start (outlets only).
     pub total_dying: usize,
+    /// Adults that flowed back through this inlet and were deleted since the start (inlets
+    /// only; see [`Lifecycle`]).
+    pub backflow_count: usize,
+    /// Mass of those adults.
+    pub backflow_mass: f64,
 }
 
 impl FlowCounter {
@@ -27,6 +32,12 @@ impl FlowCounter {
         self.step_mass += mass;
         self.total_count += 1;
         self.total_mass += mass;
+    }
+
+    /// Mass through since the start, net of what flowed back: for an inlet, births less
+    /// backflow; for an outlet, the same as `total_mass`.
+    pub fn net_mass(&self) -> f64 {
+        self.total_mass - self.backflow_mass
     }
 
     pub(crate) fn new_step(&mut self) {
@@ -116,7 +127,16 @@ impl Outlet {
 /// * an adult in contact with a **killer** (−2) becomes **dying** (2): its density, velocity and
 ///   stress freeze, its pressure is the outlet's, and it moves on in a straight line while still
 ///   acting as a neighbour, so the pressure does not drop at the outlet;
-/// * a dying particle no longer in contact with any killer is deleted.
+/// * a dying particle no longer in contact with any killer is deleted;
+/// * an adult that has drifted back across the inlet, i.e. is nearer to one of its mothers than
+///   to the initial position of any of its new-borns (the inlet's surface lies between the two),
+///   has flowed out through the inlet: it is deleted and counted in the inlet's
+///   [`FlowCounter::backflow_mass`]. The paper has no such rule, but without it adults next to
+///   a wall, where the prescribed velocity is nearly zero, can drift in among the fixed
+///   mothers, where they have too few neighbours and pair up (the paper-size carotid blew up so
+///   at t = 1.30 s). A test against the nearest mother only, however near, would let them
+///   through the gaps of the mothers' lattice; adults that linger in the new-borns' start row,
+///   as some do next to the laminar step's inlet walls, are left alone.
 ///
 /// "Contact" means a distance below `support · h` of the special particle (mother or killer),
 /// i.e. its own smoothing length: killers get a small h so they form a thin barrier, and the
@@ -132,6 +152,7 @@ pub struct Lifecycle<const D: usize> {
     copies: Vec<usize>,
     dying: Vec<(usize, usize)>,
     deaths: Vec<(usize, usize)>,
+    backflow: Vec<(usize, usize)>,
 }
 
 impl<const D: usize> Default for Lifecycle<D> {
@@ -150,6 +171,7 @@ impl<const D: usize> Lifecycle<D> {
             copies: Vec::new(),
             dying: Vec::new(),
             deaths: Vec::new(),
+            backflow: Vec::new(),
         }
     }
 
@@ -189,6 +211,34 @@ impl<const D: usize> Lifecycle<D> {
 
     fn outlet_index(&self, group: u32) -> Option<usize> {
         self.outlets.iter().position(|(g, _)| *g == group)
+    }
+
+    /// The inlet that adult `i` has flowed back through, if any: the inlet of the mother nearest
+    /// to `i`, if that mother is nearer than every initial position of the new-borns of its
+    /// inlet among `i`'s neighbours.
+    fn behind_inlet(
+        &self,
+        p: &Particles<D>,
+        nl: &NeighbourList,
+        periodic: &sphkit::PeriodicBox<D>,
+        i: usize,
+    ) -> Option<usize> {
+        let (pos, status, group) = (p.pos(), p.status(), p.group());
+        let dist2 = |x: &Vector<D>| periodic.min_image(pos[i] - x).norm_squared();
+        let neighbours = || nl.of(i).iter().map(|&j| j as usize);
+        let (mother, d_mother) = neighbours()
+            .filter(|&j| status[j] == LifeStatus::Mother)
+            .map(|j| (j, dist2(&pos[j])))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let g = group[mother];
+        let k = self.inlet_index(g)?;
+        // Each new-born column keeps one new-born within a birth spacing of its start, so the
+        // starts next to `i` are among its neighbours' initial positions.
+        let d_start = neighbours()
+            .filter(|&j| status[j] == LifeStatus::NewBorn && group[j] == g)
+            .map(|j| dist2(&p.init_pos()[j]))
+            .fold(f64::INFINITY, f64::min);
+        (d_mother < d_start).then_some(k)
     }
 }
 
@@ -282,6 +332,7 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         self.copies.clear();
         self.dying.clear();
         self.deaths.clear();
+        self.backflow.clear();
         for i in p.alive_indices() {
             match p.status()[i] {
                 LifeStatus::NewBorn
@@ -291,7 +342,9 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
                     self.copies.push(i);
                 }
                 LifeStatus::Adult => {
-                    if let Some(k) = contact(p, nl, ctx.support, ctx.periodic, i, LifeStatus::Killer) {
+                    if let Some(k) = self.behind_inlet(p, nl, ctx.periodic, i) {
+                        self.backflow.push((i, k));
+                    } else if let Some(k) = contact(p, nl, ctx.support, ctx.periodic, i, LifeStatus::Killer) {
                         if let Some(o) = self.outlet_index(p.group()[k]) {
                             self.dying.push((i, o));
                         }
@@ -346,6 +399,12 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             let mass = particles.mass()[i];
             particles.delete(i)?;
             stats.outlets[o].add(mass);
+        }
+        for &(i, k) in &self.backflow {
+            let mass = particles.mass()[i];
+            particles.delete(i)?;
+            stats.inlets[k].backflow_count += 1;
+            stats.inlets[k].backflow_mass += mass;
         }
         Ok(())
     }

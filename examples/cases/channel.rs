@@ -112,7 +112,7 @@ impl Stats {
             }
             Stats::Lifecycle(s) => {
                 let s = s.lock().unwrap();
-                (s.inlets.iter().map(|c| c.total_mass).sum(), s.outlets.iter().map(|c| c.total_mass).sum())
+                (s.inlets.iter().map(|c| c.net_mass()).sum(), s.outlets.iter().map(|c| c.total_mass).sum())
             }
         }
     }
