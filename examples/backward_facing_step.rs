@@ -10,6 +10,8 @@
 //!
 //! `--re N`: the laminar mode (Gartling 1990 geometry, expansion ratio 2, parabolic inlet at
 //! the step edge), Re = U·2h/ν; exits non-zero if x_r/h is more than 10 % off Erturk's (2008).
+//! At Re 400 the default 10 particles per h leave the bubble 18 % short, and it grows for
+//! about 100 h/U: `--re 400 --n 15 --length 16 --t-end 160` is the run within 10 %.
 //! It runs the summation scheme (summation density for interior adults relaxed over 0.1 h/U,
 //! particle shifting, δ-SPH) with the inlet's new-borns released half a spacing before the
 //! step edge; `--summation-relaxation 0 --inlet-lead 0` gives the scheme before,
@@ -48,7 +50,8 @@ use sphkit_kernels::QuinticSpline;
 #[derive(Parser, Debug)]
 #[command(about = "Backward-facing step: the paper's Re 5000 case, or the laminar mode against Erturk (2008)")]
 struct Args {
-    /// Laminar mode at this Reynolds number U·2h/ν (Erturk tabulates 100, 200, …, 1000).
+    /// Laminar mode at this Reynolds number U·2h/ν (Erturk tabulates 100, 200, …, 1000). At
+    /// Re 400 add `--n 15 --length 16 --t-end 160`: 10 per h falls 18 % short.
     #[arg(long)]
     re: Option<f64>,
     /// Particles across the step height (default: 8 for the paper's case, 10 laminar).
