@@ -459,6 +459,14 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         samples.last().map_or(0, |s| s.fluid)
     );
     let inlet = stats.lock().unwrap().inlets[0];
+    {
+        // The inlet's density: copies inherit their original's, so a drift here would grow
+        // over the generations.
+        let p = sim.particles();
+        let nb = p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::NewBorn).map(|i| p.rho()[i] / carotid::RHO);
+        let (lo, hi) = nb.fold((f64::INFINITY, 0.0f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
+        println!("  new-born density at the end: {lo:.3}–{hi:.3} ρ0");
+    }
     println!(
         "  births {}, flowed back through the inlet (adults behind the new-borns' start row) {} ({:.3} mL)",
         inlet.total_count,
@@ -469,13 +477,6 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let split: Vec<String> =
         volumes.iter().map(|v| if v_out > 0.0 { format!("{:.0}", 100.0 * v / v_out) } else { "n/a".into() }).collect();
     let peak = if pressure.is_empty() { "n/a".to_string() } else { format!("{peak_p:.0}") };
-    println!(
-        "carotid_bifurcation: particles {}, {} split {}, peak bifurcation pressure {peak} Pa{}",
-        sim.particles().n_alive(),
-        names.join(":"),
-        split.join(":"),
-        if ok { "" } else { ": FAILED" }
-    );
     let figs: Vec<String> = systole_fig
         .iter()
         .chain([&fig_p, &fig_q, &fig_probes])
@@ -483,6 +484,13 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         .map(|p| p.display().to_string())
         .collect();
     println!("  figures {}; CSV {}, {}", figs.join(", "), csv_path.display(), probes_csv.display());
+    println!(
+        "carotid_bifurcation: particles {}, {} split {}, peak bifurcation pressure {peak} Pa{}",
+        sim.particles().n_alive(),
+        names.join(":"),
+        split.join(":"),
+        if ok { "" } else { ": FAILED" }
+    );
     Ok(ok)
 }
 

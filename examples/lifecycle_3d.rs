@@ -148,8 +148,10 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let p = sim.particles();
     let adults: Vec<usize> = p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult).collect();
     let mean_rho = adults.iter().map(|&i| p.rho()[i]).sum::<f64>() / adults.len() as f64;
+    let nb = p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::NewBorn).map(|i| p.rho()[i]);
+    let (nb_lo, nb_hi) = nb.fold((f64::INFINITY, 0.0f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
     println!(
-        "  at the end: {} adults (mean density {mean_rho:.4}), {} new-borns, {} dying",
+        "  at the end: {} adults (mean density {mean_rho:.4}), {} new-borns (density {nb_lo:.4}–{nb_hi:.4}), {} dying",
         adults.len(),
         p.count_status(LifeStatus::NewBorn),
         p.count_status(LifeStatus::Dying)

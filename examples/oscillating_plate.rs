@@ -147,10 +147,10 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let e_t = (sph_period / period - 1.0).abs();
     let e_a = (sph_amplitude / amplitude - 1.0).abs();
     let ok = e_t <= 0.05 && e_a <= 0.10;
+    println!("  figure {}, tip history {}", fig.display(), csv_path.display());
     println!(
         "oscillating_plate: period {sph_period:.4} s (theory {period:.3} s), amplitude {sph_amplitude:.4} m (theory {amplitude:.4} m){}",
         if ok { "" } else { ": FAILED" }
     );
-    println!("  figure {}, tip history {}", fig.display(), csv_path.display());
     Ok(ok)
 }

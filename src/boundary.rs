@@ -144,6 +144,17 @@ pub trait Boundary<const D: usize>: Send + Sync {
     /// prescribed (new-borns of an inlet, a moving wall, …).
     fn prescribe(&mut self, _particles: &mut Particles<D>, _time: f64) {}
 
+    /// What identifies how this boundary is set up, as labelled parts (one per inlet, say),
+    /// computed once from the initial particles when the simulation is built: its parameters
+    /// and its prescriptions sampled where and when they act. A checkpoint is restored only into
+    /// a simulation whose boundaries give the same parts, and a part that differs is named in the
+    /// refusal, so that a run does not go on silently under another inlet profile. Closures
+    /// cannot be compared, their values can: sample them. Defaults to nothing (a boundary whose
+    /// set-up lives in the particles, which are fingerprinted anyway).
+    fn fingerprint(&self, _particles: &Particles<D>) -> Vec<(String, Vec<u8>)> {
+        Vec::new()
+    }
+
     /// State the boundary carries from one step to the next (counters, a record of what it
     /// did), for [`crate::Simulation::write_checkpoint`]; [`crate::checkpoint::encode`] is the
     /// encoding the built-ins use. A boundary whose only state lives in the particle store keeps

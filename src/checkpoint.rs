@@ -21,7 +21,25 @@ use crate::error::{Result, SphError};
 pub(crate) const MAGIC: &[u8; 8] = b"SPHKITCK";
 
 /// Version of the layout after the magic bytes; bumped whenever the stored state changes.
-pub(crate) const VERSION: u32 = 1;
+/// Version 2: the body's length and CRC-32 after the header, the set-up's fingerprint.
+pub(crate) const VERSION: u32 = 2;
+
+/// CRC-32 (IEEE) of `bytes`: detects every single-bit flip and every burst of up to 32 bits.
+pub(crate) fn crc32(bytes: &[u8]) -> u32 {
+    crc32fast::hash(bytes)
+}
+
+/// Appends `values` to a fingerprint as their exact bit patterns.
+pub fn push_f64s(out: &mut Vec<u8>, values: impl IntoIterator<Item = f64>) {
+    for v in values {
+        out.extend_from_slice(&v.to_bits().to_le_bytes());
+    }
+}
+
+/// Times at which a boundary samples a prescription `f(t)` for its fingerprint: spread over
+/// seven decades, so that two profiles that differ anywhere in time are very unlikely to agree
+/// at all of them, whatever the problem's time scale.
+pub const FINGERPRINT_TIMES: [f64; 10] = [0.0, 1e-4, 1e-3, 0.0123, 0.1, 0.271, 0.5, 1.0, 3.7, 100.0];
 
 /// Encodes `value` in the checkpoint encoding. `what` names it in an error.
 pub fn encode<T: Serialize + ?Sized>(what: &str, value: &T) -> Result<Vec<u8>> {

@@ -29,6 +29,19 @@ pub enum SphError {
     /// A set that must not be empty is empty.
     #[error("empty set: {0}")]
     Empty(String),
+    /// Masses, smoothing lengths and particle spacing disagree: a particle's summation density
+    /// (the kernel sum over its initial neighbours) is far from the density it was given.
+    #[error("particle {index}: summation density {summation:.6e} against its stated density {stated:.6e}: {reason}")]
+    InconsistentParticles {
+        /// Slot of the particle.
+        index: usize,
+        /// `ρ_i Σ_j (m_j/ρ_j) W_ij` over its initial neighbours, itself included.
+        summation: f64,
+        /// The density it was given.
+        stated: f64,
+        /// What the mismatch means.
+        reason: String,
+    },
     /// A particle refers to a material that was not registered.
     #[error("particle {index} uses material {material}, but only {count} material(s) are registered")]
     UnknownMaterial {
@@ -71,12 +84,13 @@ pub enum SphError {
         /// Comma-separated list of known names.
         known: String,
     },
-    /// The simulation blew up: a NaN or a density far out of range.
+    /// The simulation blew up: a NaN or a density far out of range, named at the particle where
+    /// it most likely started.
     #[error(
-        "simulation blew up at step {step} (t = {time:e} s): particle id {id} (slot {slot}) at {position:?}: {reason}"
+        "simulation blew up at step {step} (t = {time:e} s): {status:?} particle id {id} (slot {slot}) at {position:?} with {neighbours} neighbours: {reason}"
     )]
     BlowUp {
-        /// Step at which the problem was detected.
+        /// The step in progress when the problem was detected, counting from 1 (0: at build).
         step: u64,
         /// Simulated time.
         time: f64,
@@ -86,6 +100,10 @@ pub enum SphError {
         slot: usize,
         /// Its position.
         position: Vec<f64>,
+        /// Its life status (adult, new-born, wall, …).
+        status: crate::status::LifeStatus,
+        /// Number of particles in its neighbour list.
+        neighbours: usize,
         /// What went wrong.
         reason: String,
     },

@@ -14,6 +14,13 @@ pub trait Material<const D: usize>: Send + Sync {
     /// A short name for messages and output.
     fn name(&self) -> &str;
 
+    /// Checks the material's own parameters, naming the first bad one; called once when the
+    /// simulation is built, so that a material changed through public fields after its
+    /// validating constructor is still checked. Defaults to accepting.
+    fn validate(&self) -> crate::Result<()> {
+        Ok(())
+    }
+
     /// Reference density `ρ0`.
     fn rest_density(&self) -> f64;
 

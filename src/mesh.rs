@@ -45,6 +45,47 @@ pub struct Disc {
     pub area: f64,
 }
 
+/// Refuses a surface with an edge that bounds an odd number of triangles (see [`TriMesh::new`]).
+fn check_closed(patches: &[(String, Vec<Triangle>)]) -> Result<()> {
+    // Adding 0.0 turns −0.0 into +0.0, so that the two spellings of zero are one corner.
+    let key = |v: &Vector<3>| [(v[0] + 0.0).to_bits(), (v[1] + 0.0).to_bits(), (v[2] + 0.0).to_bits()];
+    // Per edge (its corners' keys, in order): how many triangles it bounds, and the patch,
+    // triangle and corners of the first, to name it.
+    type Corner = [u64; 3];
+    type FirstUse<'a> = (usize, &'a str, usize, [Vector<3>; 2]);
+    let mut edges: HashMap<(Corner, Corner), FirstUse> = HashMap::new();
+    for (name, tris) in patches {
+        for (t, tri) in tris.iter().enumerate() {
+            if tri.iter().any(|v| v.iter().any(|c| !c.is_finite())) {
+                continue; // refused with its name by the caller
+            }
+            for k in 0..3 {
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                let (ka, kb) = (key(&a), key(&b));
+                if ka == kb {
+                    continue;
+                }
+                let e = if ka < kb { (ka, kb) } else { (kb, ka) };
+                edges.entry(e).or_insert((0, name.as_str(), t, [a, b])).0 += 1;
+            }
+        }
+    }
+    let open = edges.values().filter(|e| e.0 % 2 == 1).min_by(|a, b| (a.1, a.2).cmp(&(b.1, b.2)));
+    if let Some((n, name, t, [a, b])) = open {
+        let count = edges.values().filter(|e| e.0 % 2 == 1).count();
+        return Err(input_error(
+            name,
+            format!(
+                "the surface is not closed: the edge {:?}–{:?} of triangle {t} bounds {n} triangle(s) ({count} open \
+                 edges in all); a missing face would make the inside/outside test answer wrongly",
+                a.as_slice(),
+                b.as_slice()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 fn input_error(source: &str, reason: impl Into<String>) -> SphError {
     SphError::Input { input: source.into(), reason: reason.into() }
 }
@@ -52,10 +93,14 @@ fn input_error(source: &str, reason: impl Into<String>) -> SphError {
 impl TriMesh {
     /// A mesh from `(patch name, triangles)` pairs; patches of the same name are merged.
     ///
-    /// Fails if there is no triangle, if a corner is not finite, or if every triangle is
-    /// degenerate. Zero-area triangles (common in exported STL files) are dropped: they bound
-    /// nothing.
+    /// Fails if there is no triangle, if a corner is not finite, if every triangle is
+    /// degenerate, or if the surface is not closed (an edge bounds an odd number of triangles:
+    /// a missing face, which would make [`TriMesh::contains`] answer wrongly), naming an open
+    /// edge. Edges are matched by their corners' exact coordinates, as the triangles of one
+    /// exported surface share them. Zero-area triangles (common in exported STL files) count
+    /// for closedness and are then dropped: they bound nothing.
     pub fn new(patches: Vec<(String, Vec<Triangle>)>) -> Result<Self> {
+        check_closed(&patches)?;
         let mut names: Vec<String> = Vec::new();
         let mut triangles = Vec::new();
         let mut patch_of = Vec::new();

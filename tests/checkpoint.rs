@@ -138,3 +138,73 @@ fn checkpoint_of_another_set_up_is_refused() {
     let fresh = fingerprint(&step::build(&cfg).unwrap());
     assert_eq!(fingerprint(&same), fresh, "a refused restore changed the simulation");
 }
+
+/// A 2D lifecycle channel `n` particles across, its inlet at `speed`, started empty.
+fn channel(n: usize, speed: f64) -> Simulation<2, sphkit_kernels::WendlandC2> {
+    use sphkit::geometry::lattice;
+    use sphkit::{LifeStatus, ParticleInit, Particles, SimulationBuilder, Vector};
+    use sphkit_boundaries::{profiles, Inlet, Lifecycle, Outlet};
+    let dx = 1.0 / n as f64;
+    let (h, m) = (1.3 * dx, dx * dx);
+    let h_m = Lifecycle::<2>::mother_h_for_spacing(dx, dx, 2.0);
+    let mut inits = Vec::new();
+    for x in lattice(Vector::<2>::new(-3.0 * dx, -3.0 * dx), Vector::<2>::new(2.0 + 3.0 * dx, 1.0 + 3.0 * dx), dx) {
+        if x[1] < 0.0 || x[1] > 1.0 {
+            inits.push(ParticleInit::new(x, m, 1.0, h).with_status(LifeStatus::Wall));
+        } else if x[0] < 0.0 {
+            inits.push(ParticleInit::new(x, m, 1.0, h_m).with_status(LifeStatus::Mother).with_group(0));
+        } else if x[0] < dx {
+            inits.push(ParticleInit::new(x, m, 1.0, h).with_status(LifeStatus::NewBorn).with_group(0));
+        } else if x[0] >= 2.0 && x[0] < 2.0 + dx {
+            inits.push(ParticleInit::new(x, m, 1.0, 0.3 * dx).with_status(LifeStatus::Killer).with_group(1));
+        }
+    }
+    let inlet = Inlet::new("inlet", profiles::uniform(Vector::<2>::new(speed, 0.0)), 1.0);
+    SimulationBuilder::new(Particles::from_inits(inits).unwrap(), sphkit_kernels::WendlandC2)
+        .material(sphkit_materials::NewtonianFluid::new(1.0, 10.0, 0.01).unwrap())
+        .boundary(Lifecycle::new().inlet(0, inlet).outlet(1, Outlet::new("outlet")))
+        .build()
+        .unwrap()
+}
+
+fn refusal(sim: &mut Simulation<2, impl Kernel<2>>, path: &std::path::Path) -> String {
+    match sim.restore_checkpoint::<()>(path) {
+        Err(SphError::Checkpoint { reason, .. }) => reason,
+        other => panic!("expected a Checkpoint error, got {:?}", other.err()),
+    }
+}
+
+/// A flipped bit, a truncated file, a channel of another width and an inlet of another speed:
+/// each used to restore without complaint (the flipped bit moved a particle from y = 0.114 to
+/// y = 1.83); each is refused, saying which.
+#[test]
+fn corrupt_truncated_and_foreign_checkpoints_are_refused_saying_which() {
+    let mut sim = channel(8, 1.0);
+    sim.run_until(0.1).unwrap();
+    let path = tmp("channel8.ck");
+    sim.write_checkpoint(&path, &()).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let bad = tmp("channel8-bad.ck");
+
+    // Every byte of the body, one bit each (a sample of them, the file is long).
+    for k in (28..bytes.len()).step_by(bytes.len() / 50 + 1) {
+        let mut flipped = bytes.clone();
+        flipped[k] ^= 1 << (k % 8);
+        std::fs::write(&bad, &flipped).unwrap();
+        let why = refusal(&mut channel(8, 1.0), &bad);
+        assert!(why.contains("checksum"), "byte {k}: {why}");
+    }
+    for keep in [bytes.len() - 1, bytes.len() / 2, 20, 3] {
+        std::fs::write(&bad, &bytes[..keep]).unwrap();
+        let why = refusal(&mut channel(8, 1.0), &bad);
+        assert!(why.contains("truncated"), "{keep} bytes: {why}");
+    }
+    let why = refusal(&mut channel(10, 1.0), &path);
+    assert!(why.contains("other particles") && why.contains("geometry"), "{why}");
+    let why = refusal(&mut channel(8, 1.5), &path);
+    assert!(why.contains("inlet `inlet` is set up differently"), "{why}");
+    // The same set-up restores, and goes on.
+    let mut same = channel(8, 1.0);
+    same.restore_checkpoint::<()>(&path).unwrap();
+    same.run_until(0.15).unwrap();
+}

@@ -142,7 +142,8 @@ fn unstable_time_step_stops_with_step_and_particle() {
     }
     match err {
         Some(SphError::BlowUp { step, id, slot, reason, .. }) => {
-            assert!(step >= 1 && step == sim.step_count(), "step {step}");
+            // The step in progress: found after its drift or at its end.
+            assert!(step >= 1 && (step == sim.step_count() || step == sim.step_count() + 1), "step {step}");
             assert_eq!(sim.particles().id()[slot], id);
             assert!(reason.contains("density") || reason.contains("NaN"), "{reason}");
         }
@@ -151,23 +152,44 @@ fn unstable_time_step_stops_with_step_and_particle() {
 }
 
 #[test]
-fn nan_in_the_state_is_caught_at_the_next_step() {
+fn nan_in_the_state_is_caught_at_the_next_step_on_its_own_particle() {
+    // Walls around the block, so that the NaN has wall dummies to spread to: the first bad
+    // slot used to be a wall particle (id 4 in the report).
+    let mut inits: Vec<ParticleInit<2>> = lattice(Vector::<2>::repeat(-0.3), Vector::<2>::repeat(1.3), 0.1)
+        .into_iter()
+        .filter(|x| !(x[0] > 0.0 && x[0] < 1.0 && x[1] > 0.0 && x[1] < 1.0))
+        .map(|x| ParticleInit::new(x, 1000.0 * 0.01, 1000.0, 0.13).with_status(LifeStatus::Wall))
+        .collect();
+    let walls = inits.len();
+    inits.extend(block(10));
+    let mut sim =
+        SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline).material(fluid()).build().unwrap();
+    sim.step().unwrap();
+    let slot = walls + 42;
+    let id = sim.particles().id()[slot];
+    let (t, x) = (sim.time(), sim.particles().pos()[slot]);
+    sim.particles_mut().vel_mut()[slot] = Vector::<2>::new(f64::NAN, 0.0);
+    match sim.step() {
+        Err(SphError::BlowUp { step, time, id: bad, status, position, neighbours, reason, .. }) => {
+            assert_eq!((step, bad, status), (2, id, LifeStatus::Adult), "{reason}");
+            assert_eq!((time, position), (t, x.as_slice().to_vec()));
+            assert!(neighbours > 0 && reason.contains("NaN"), "{neighbours}: {reason}");
+        }
+        other => panic!("expected BlowUp at step 2, got {other:?}"),
+    }
+    // A NaN that arises within a step is traced to the particle that carries it, not to the
+    // walls and neighbours it reached: here a NaN density, which the drift spreads nowhere.
     let mut sim = SimulationBuilder::new(Particles::from_inits(block(10)).unwrap(), CubicSpline)
         .material(fluid())
         .build()
         .unwrap();
-    sim.step().unwrap();
-    let id = sim.particles().id()[42];
-    sim.particles_mut().vel_mut()[42] = Vector::<2>::new(f64::NAN, 0.0);
+    sim.particles_mut().rho_mut()[17] = 2.5 * 1000.0;
     match sim.step() {
-        Err(SphError::BlowUp { step: 2, id: bad, reason, .. }) => {
-            assert!(reason.contains("NaN"), "{reason}");
-            // NaN spreads to neighbours within the step; the first reported is one of them.
-            let p = sim.particles();
-            let slot = p.slot_of_id(bad).unwrap();
-            assert!(bad == id || p.pos()[slot].iter().chain(p.vel()[slot].iter()).any(|x| !x.is_finite()));
+        Err(SphError::BlowUp { step: 1, slot, reason, .. }) => {
+            assert_eq!(slot, 17, "{reason}");
+            assert!(reason.contains("density ratio"), "{reason}");
         }
-        other => panic!("expected BlowUp at step 2, got {other:?}"),
+        other => panic!("expected BlowUp at step 1, got {other:?}"),
     }
 }
 

@@ -72,13 +72,16 @@ fn tube<const D: usize>(
                 .with_group(1),
         );
     }
-    for &(s, across) in strays {
-        let mut x = at(s, &cells[cells.len() / 2]);
-        if D > 1 {
-            x[1] += across;
-        }
-        inits.push(ParticleInit::new(x, dx.powi(D as i32), 1.0, dx));
-    }
+    let strays: Vec<ParticleInit<D>> = strays
+        .iter()
+        .map(|&(s, across)| {
+            let mut x = at(s, &cells[cells.len() / 2]);
+            if D > 1 {
+                x[1] += across;
+            }
+            ParticleInit::new(x, dx.powi(D as i32), 1.0, dx)
+        })
+        .collect();
     let inlet = Inlet::new("in", profiles::uniform(dir * u), 1.0);
     let inlet = if even { inlet.with_spacing(dx) } else { inlet };
     let lc = Lifecycle::new().inlet(0, inlet).outlet(1, Outlet::new("out"));
@@ -96,7 +99,13 @@ fn tube<const D: usize>(
         axes[0] = false;
         b = b.boundary(sphkit_boundaries::Periodic::new(lo, hi, axes).unwrap());
     }
-    (b.build().unwrap(), stats, dx)
+    // The strays squeeze in among the inlet's lattice, as adults drifting there in a run do:
+    // added after the build, whose check of the initial summation density would refuse them.
+    let mut sim = b.build().unwrap();
+    for stray in strays {
+        sim.particles_mut().spawn(stray).unwrap();
+    }
+    (sim, stats, dx)
 }
 
 fn spacing_and_balance<const D: usize>() {
@@ -240,7 +249,9 @@ fn lifecycle_3d_pipe_flows_through() {
     let mut counts = Vec::new();
     let mut through_wall = 0;
     let mut window = None;
-    for k in 1..=16 {
+    // A row of births or deaths is about 0.1 in mass, 13 % of what crosses in 2 time units:
+    // the balance is judged over 8 (t = 4 to 12), where a row is 3 %.
+    for k in 1..=48 {
         sim.run_until(0.25 * k as f64).unwrap();
         let p = sim.particles();
         through_wall += p
@@ -248,14 +259,14 @@ fn lifecycle_3d_pipe_flows_through() {
             .filter(|&i| p.status()[i] == LifeStatus::Adult && pipe::radius(&p.pos()[i]) > pipe::R + 0.5 * dx)
             .count();
         counts.push(p.alive_indices().filter(|&i| p.status()[i].is_fluid_like()).count());
-        if k == 8 {
+        if k == 16 {
             window = Some(stats.lock().unwrap().clone());
         }
     }
     let (w0, w1) = (window.unwrap(), stats.lock().unwrap().clone());
     let mass_in = w1.inlets[0].net_mass() - w0.inlets[0].net_mass();
     let mass_out = w1.outlets[0].total_mass - w0.outlets[0].total_mass;
-    let late = &counts[8..];
+    let late = &counts[16..];
     let (mn, mx) = (late.iter().min().unwrap(), late.iter().max().unwrap());
     println!("3D pipe: mass in {mass_in:.4} out {mass_out:.4}, fluid count {mn}..{mx}, through wall {through_wall}");
     assert_eq!(through_wall, 0);

@@ -205,6 +205,55 @@ impl<const D: usize> Lifecycle<D> {
         (d0 + dx) / support
     }
 
+    /// Checks that an inlet's prescribed velocity is finite at its particles at t = 0 and that
+    /// its new-borns, taken together, move away from the mothers rather than into them (their
+    /// births would all be deleted as backflow).
+    fn check_inflow(&self, particles: &Particles<D>, g: u32, inlet: &Inlet<D>) -> Result<()> {
+        let of = |kind: LifeStatus| {
+            particles
+                .alive_indices()
+                .filter(move |&i| particles.status()[i] == kind && particles.group()[i] == g)
+                .map(|i| particles.pos()[i])
+        };
+        let mothers: Vec<Vector<D>> = of(LifeStatus::Mother).collect();
+        for x in of(LifeStatus::NewBorn).chain(mothers.iter().copied()) {
+            let v = (inlet.velocity)(&x, 0.0);
+            if !v.iter().all(|c| c.is_finite()) {
+                return Err(SphError::IncompatibleBoundary {
+                    boundary: "lifecycle".into(),
+                    reason: format!(
+                        "inlet `{}`: the prescribed velocity at {:?} at t = 0 is {:?}, not finite",
+                        inlet.name,
+                        x.as_slice(),
+                        v.as_slice()
+                    ),
+                });
+            }
+        }
+        let mut flux = 0.0;
+        for x in of(LifeStatus::NewBorn) {
+            let nearest = mothers.iter().min_by(|a, b| (*a - x).norm_squared().total_cmp(&(*b - x).norm_squared()));
+            if let Some(m) = nearest {
+                let away = x - m;
+                if away.norm() > 0.0 {
+                    flux += (inlet.velocity)(&x, 0.0).dot(&away.normalize());
+                }
+            }
+        }
+        if flux < 0.0 {
+            return Err(SphError::IncompatibleBoundary {
+                boundary: "lifecycle".into(),
+                reason: format!(
+                    "inlet `{}`: at t = 0 its new-borns move towards its mothers, not away from them (mean speed {:.3e} \
+                     away from the nearest mother): every birth would flow back through the inlet and be deleted",
+                    inlet.name,
+                    flux / of(LifeStatus::NewBorn).count().max(1) as f64
+                ),
+            });
+        }
+        Ok(())
+    }
+
     fn inlet_index(&self, group: u32) -> Option<usize> {
         self.inlets.iter().position(|(g, _)| *g == group)
     }
@@ -276,12 +325,57 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         restore_counters("lifecycle", &self.stats, stats, |s| (s.inlets.len(), s.outlets.len()))
     }
 
+    /// Per inlet: its group, density, birth spacing and prescribed velocity at its mothers and
+    /// new-borns at [`sphkit::checkpoint::FINGERPRINT_TIMES`]; per outlet: its group and
+    /// pressure at those times.
+    fn fingerprint(&self, particles: &Particles<D>) -> Vec<(String, Vec<u8>)> {
+        let mut parts = Vec::new();
+        for (g, inlet) in &self.inlets {
+            let mut bytes = g.to_le_bytes().to_vec();
+            sphkit::checkpoint::push_f64s(&mut bytes, [inlet.density, inlet.spacing.unwrap_or(-1.0)]);
+            let at = particles.alive_indices().filter(|&i| {
+                matches!(particles.status()[i], LifeStatus::Mother | LifeStatus::NewBorn) && particles.group()[i] == *g
+            });
+            sample_velocity(&mut bytes, &inlet.velocity, at.map(|i| particles.pos()[i]));
+            parts.push((format!("inlet `{}`", inlet.name), bytes));
+        }
+        for (g, outlet) in &self.outlets {
+            let mut bytes = g.to_le_bytes().to_vec();
+            sphkit::checkpoint::push_f64s(
+                &mut bytes,
+                sphkit::checkpoint::FINGERPRINT_TIMES.map(|t| (outlet.pressure)(t)),
+            );
+            parts.push((format!("outlet `{}`", outlet.name), bytes));
+        }
+        parts
+    }
+
     fn validate(&self, particles: &Particles<D>, _support: f64) -> Result<()> {
         if self.inlets.is_empty() && self.outlets.is_empty() {
             return Err(SphError::Empty("lifecycle boundary without inlets or outlets".into()));
         }
+        let groups: Vec<(u32, &str)> = self
+            .inlets
+            .iter()
+            .map(|(g, i)| (*g, i.name.as_str()))
+            .chain(self.outlets.iter().map(|(g, o)| (*g, o.name.as_str())))
+            .collect();
+        for (k, (g, name)) in groups.iter().enumerate() {
+            if let Some((_, other)) = groups[..k].iter().find(|(h, _)| h == g) {
+                return Err(SphError::IncompatibleBoundary {
+                    boundary: "lifecycle".into(),
+                    reason: format!(
+                        "`{other}` and `{name}` are both registered under group {g}: each inlet and outlet needs a group of its own"
+                    ),
+                });
+            }
+        }
         for (g, inlet) in &self.inlets {
             sphkit::error::check_positive(&format!("inlet `{}` density", inlet.name), inlet.density)?;
+            if let Some(a) = inlet.spacing {
+                sphkit::error::check_positive(&format!("inlet `{}` spacing", inlet.name), a)?;
+            }
+            self.check_inflow(particles, *g, inlet)?;
             let mothers = particles
                 .alive_indices()
                 .filter(|&i| particles.status()[i] == LifeStatus::Mother && particles.group()[i] == *g)
@@ -429,6 +523,20 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
                 }
                 _ => {}
             }
+        }
+    }
+}
+
+/// Appends a prescribed velocity sampled at `points` and [`sphkit::checkpoint::FINGERPRINT_TIMES`]
+/// to a fingerprint.
+pub(crate) fn sample_velocity<const D: usize>(
+    out: &mut Vec<u8>,
+    velocity: &VelocityFn<D>,
+    points: impl Iterator<Item = Vector<D>>,
+) {
+    for x in points {
+        for t in sphkit::checkpoint::FINGERPRINT_TIMES {
+            sphkit::checkpoint::push_f64s(out, velocity(&x, t).iter().copied());
         }
     }
 }

@@ -159,6 +159,28 @@ impl<const D: usize> Boundary<D> for Planes<D> {
         })
     }
 
+    /// Per birth plane: its plane, group, density and prescribed velocity at its new-borns at
+    /// [`sphkit::checkpoint::FINGERPRINT_TIMES`]; per death plane: its plane.
+    fn fingerprint(&self, particles: &Particles<D>) -> Vec<(String, Vec<u8>)> {
+        let mut parts = Vec::new();
+        for (k, b) in self.births.iter().enumerate() {
+            let mut bytes = b.group.to_le_bytes().to_vec();
+            sphkit::checkpoint::push_f64s(&mut bytes, b.point.iter().chain(b.normal.iter()).copied());
+            sphkit::checkpoint::push_f64s(&mut bytes, [b.density]);
+            let at = particles
+                .alive_indices()
+                .filter(|&i| particles.status()[i] == LifeStatus::NewBorn && particles.group()[i] == b.group);
+            crate::lifecycle::sample_velocity(&mut bytes, &b.velocity, at.map(|i| particles.pos()[i]));
+            parts.push((format!("birth plane {k}"), bytes));
+        }
+        for (k, d) in self.deaths.iter().enumerate() {
+            let mut bytes = Vec::new();
+            sphkit::checkpoint::push_f64s(&mut bytes, d.point.iter().chain(d.normal.iter()).copied());
+            parts.push((format!("death plane {k}"), bytes));
+        }
+        parts
+    }
+
     fn validate(&self, particles: &Particles<D>, _support: f64) -> Result<()> {
         if self.births.is_empty() && self.deaths.is_empty() {
             return Err(SphError::Empty("planes boundary without birth or death planes".into()));

@@ -25,6 +25,14 @@ pub fn uniform<const D: usize>(v: Vector<D>) -> VelocityFn<D> {
     Arc::new(move |_, _| v)
 }
 
+fn check_finite(name: &str, v: f64) -> Result<()> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(SphError::param(name, v, "must be finite"))
+    }
+}
+
 fn unit<const D: usize>(name: &str, v: Vector<D>) -> Result<Vector<D>> {
     let n = v.norm();
     if !(n.is_finite() && n > 0.0) {
@@ -49,6 +57,7 @@ pub fn parabolic_channel<const D: usize>(
     u_max: f64,
 ) -> Result<VelocityFn<D>> {
     sphkit::error::check_positive("half_width", half_width)?;
+    check_finite("u_max", u_max)?;
     let dir = unit("dir", dir)?;
     if D == 3 {
         return Err(SphError::param(
@@ -71,6 +80,7 @@ pub fn parabolic_pipe<const D: usize>(
     u_max: f64,
 ) -> Result<VelocityFn<D>> {
     sphkit::error::check_positive("radius", radius)?;
+    check_finite("u_max", u_max)?;
     let dir = unit("dir", dir)?;
     Ok(Arc::new(move |x, _| {
         let s = off_axis(x, &centre, &dir) / radius;
@@ -136,6 +146,11 @@ impl Womersley {
             WomersleyGeometry::Pipe { radius } => sphkit::error::check_positive("radius", radius)?,
             WomersleyGeometry::Channel { half_width } => sphkit::error::check_positive("half_width", half_width)?,
         }
+        check_finite("k0", k0)?;
+        for (n, kn) in k.iter().enumerate() {
+            check_finite(&format!("k[{n}].re"), kn.re)?;
+            check_finite(&format!("k[{n}].im"), kn.im)?;
+        }
         Ok(Self { geometry, nu, omega, k0, harmonics: k })
     }
 
@@ -149,6 +164,11 @@ impl Womersley {
         q: Vec<Complex<f64>>,
     ) -> Result<Self> {
         let mut w = Self::from_pressure_gradient(geometry, nu, omega, 0.0, Vec::new())?;
+        check_finite("q0", q0)?;
+        for (n, qn) in q.iter().enumerate() {
+            check_finite(&format!("q[{n}].re"), qn.re)?;
+            check_finite(&format!("q[{n}].im"), qn.im)?;
+        }
         let unit_q0 = w.mean_flow(1.0);
         w.k0 = q0 / unit_q0;
         w.harmonics = q.iter().enumerate().map(|(n, qn)| qn / w.flow_factor(n + 1)).collect();

@@ -80,6 +80,29 @@ impl<const D: usize> Material<D> for JaumannElastic {
         "jaumann elastic solid"
     }
 
+    /// The checks of [`JaumannElastic::new`] and [`JaumannElastic::with_damping`], and that the
+    /// derived moduli and sound speed still follow from E, ν and ρ0 (a solid changed through
+    /// its fields would otherwise carry a stiffness its time step does not know).
+    fn validate(&self) -> Result<()> {
+        let fresh =
+            JaumannElastic::new(self.rho0, self.youngs_modulus, self.poisson_ratio)?.with_damping(self.damping)?;
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+        for (name, have, want) in [
+            ("shear_modulus", self.shear_modulus, fresh.shear_modulus),
+            ("bulk_modulus", self.bulk_modulus, fresh.bulk_modulus),
+            ("c0", self.c0, fresh.c0),
+        ] {
+            if !close(have, want) {
+                return Err(SphError::param(
+                    name,
+                    have,
+                    format!("does not follow from E, ν and ρ0 (expected {want:e}): build the solid with JaumannElastic::new"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     fn rest_density(&self) -> f64 {
         self.rho0
     }

@@ -100,6 +100,11 @@ impl<const D: usize> Material<D> for NewtonianFluid {
         "newtonian fluid"
     }
 
+    /// The checks of [`NewtonianFluid::validated`], for a fluid changed through its fields.
+    fn validate(&self) -> Result<()> {
+        self.validated().map(|_| ())
+    }
+
     fn rest_density(&self) -> f64 {
         self.rho0
     }

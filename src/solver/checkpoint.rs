@@ -7,7 +7,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use super::{SolverParams, Timings};
-use crate::checkpoint::{decode, encode, MAGIC, VERSION};
+use crate::checkpoint::{crc32, decode, encode, push_f64s, MAGIC, VERSION};
 use crate::dim::Vector;
 use crate::error::{Result, SphError};
 use crate::kernel::Kernel;
@@ -24,6 +24,72 @@ struct SetUp<const D: usize> {
     /// Per material: name, rest density, sound speed, pairwise viscosity.
     materials: Vec<(String, f64, f64, f64)>,
     boundaries: Vec<String>,
+    fingerprint: Fingerprint,
+}
+
+/// The particles and boundaries a simulation was built with, hashed when it is built: a
+/// checkpoint of a channel 8 across must not restore into one 10 across, nor one with another
+/// inlet speed.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub(super) struct Fingerprint {
+    /// Number of particles at build and the CRC-32 of their status, group, material, position,
+    /// velocity, mass, density and h.
+    particles: (usize, u32),
+    /// Per boundary, its labelled parts ([`crate::Boundary::fingerprint`]), each hashed.
+    boundaries: Vec<Vec<(String, u32)>>,
+}
+
+impl Fingerprint {
+    /// Fingerprints the particles as given to the builder and the boundaries' own parts.
+    pub(super) fn new<const D: usize>(particles: &Particles<D>, boundaries: &[Box<dyn crate::Boundary<D>>]) -> Self {
+        let p = particles;
+        let mut bytes = Vec::new();
+        for i in p.alive_indices() {
+            bytes.extend_from_slice(&p.status()[i].code().to_le_bytes());
+            bytes.extend_from_slice(&p.group()[i].to_le_bytes());
+            bytes.extend_from_slice(&(p.material()[i] as u64).to_le_bytes());
+            push_f64s(&mut bytes, p.pos()[i].iter().chain(p.vel()[i].iter()).copied());
+            push_f64s(&mut bytes, [p.mass()[i], p.rho()[i], p.h()[i]]);
+        }
+        Self {
+            particles: (p.n_alive(), crc32(&bytes)),
+            boundaries: boundaries
+                .iter()
+                .map(|b| b.fingerprint(particles).into_iter().map(|(label, bytes)| (label, crc32(&bytes))).collect())
+                .collect(),
+        }
+    }
+
+    /// What differs between a checkpoint's fingerprint (`self`) and this simulation's.
+    fn difference(&self, here: &Self, names: &[String]) -> Option<String> {
+        if self.particles != here.particles {
+            return Some(format!(
+                "written by a simulation built from other particles ({} at build, {} here, or the same number at \
+                 other places, masses, densities, smoothing lengths or initial velocities): another geometry or \
+                 resolution",
+                self.particles.0, here.particles.0
+            ));
+        }
+        for (k, (theirs, mine)) in self.boundaries.iter().zip(&here.boundaries).enumerate() {
+            let name = names.get(k).map_or("?", |n| n.as_str());
+            for (label, hash) in mine {
+                match theirs.iter().find(|(l, _)| l == label) {
+                    None => return Some(format!("boundary `{name}`: {label} is not in the checkpoint")),
+                    Some((_, h)) if h != hash => {
+                        return Some(format!(
+                            "boundary `{name}`: {label} is set up differently from the checkpoint's (its prescribed \
+                             values or parameters differ)"
+                        ))
+                    }
+                    _ => {}
+                }
+            }
+            if let Some((label, _)) = theirs.iter().find(|(l, _)| !mine.iter().any(|(m, _)| m == l)) {
+                return Some(format!("boundary `{name}`: the checkpoint has {label}, which this set-up lacks"));
+            }
+        }
+        None
+    }
 }
 
 /// The stored state.
@@ -43,6 +109,9 @@ struct State<const D: usize> {
     user: Vec<u8>,
 }
 
+/// Magic, version, dimension, body length, body CRC-32.
+const HEADER: usize = 8 + 4 + 4 + 8 + 4;
+
 fn error(path: &Path, reason: impl Into<String>) -> SphError {
     SphError::Checkpoint { path: path.display().to_string(), reason: reason.into() }
 }
@@ -59,6 +128,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 .map(|m| (m.name().to_string(), m.rest_density(), m.sound_speed(), m.pairwise_viscosity()))
                 .collect(),
             boundaries: self.boundaries.iter().map(|b| b.name().to_string()).collect(),
+            fingerprint: self.fingerprint.clone(),
         }
     }
 
@@ -91,6 +161,8 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             f.write_all(MAGIC)?;
             f.write_all(&VERSION.to_le_bytes())?;
             f.write_all(&(D as u32).to_le_bytes())?;
+            f.write_all(&(body.len() as u64).to_le_bytes())?;
+            f.write_all(&crc32(&body).to_le_bytes())?;
             f.write_all(&body)?;
             f.into_inner().map_err(|e| e.into_error())?.sync_all()?;
             std::fs::rename(&tmp, path)
@@ -109,8 +181,14 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
     pub fn restore_checkpoint<U: DeserializeOwned>(&mut self, path: impl AsRef<Path>) -> Result<U> {
         let path = path.as_ref();
         let bytes = std::fs::read(path).map_err(|e| error(path, e.to_string()))?;
-        if bytes.len() < 16 || &bytes[..8] != MAGIC {
+        if !bytes.starts_with(&MAGIC[..bytes.len().min(8)]) {
             return Err(error(path, "not a sphkit checkpoint"));
+        }
+        if bytes.len() < HEADER {
+            return Err(error(
+                path,
+                format!("truncated: {} bytes, shorter than the {HEADER}-byte header", bytes.len()),
+            ));
         }
         let word = |k: usize| u32::from_le_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
         if word(8) != VERSION {
@@ -119,7 +197,22 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         if word(12) as usize != D {
             return Err(error(path, format!("written by a {}D simulation, restored into a {D}D one", word(12))));
         }
-        let state: State<D> = decode(&path.display().to_string(), &bytes[16..])?;
+        let len = u64::from_le_bytes(bytes[16..24].try_into().expect("8 bytes"));
+        let crc = u32::from_le_bytes(bytes[24..28].try_into().expect("4 bytes"));
+        let body = &bytes[HEADER..];
+        if body.len() as u64 != len {
+            return Err(error(
+                path,
+                format!(
+                    "truncated or extended: the header announces {len} bytes of state, the file holds {}",
+                    body.len()
+                ),
+            ));
+        }
+        if crc32(body) != crc {
+            return Err(error(path, "checksum mismatch: the file is corrupt (a changed byte or bit)"));
+        }
+        let state: State<D> = decode(&path.display().to_string(), body)?;
         let mine = self.set_up();
         let theirs = &state.set_up;
         if theirs.boundaries != mine.boundaries {
@@ -136,6 +229,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         }
         if theirs.kernel != mine.kernel {
             return Err(error(path, "written with another kernel"));
+        }
+        if let Some(why) = theirs.fingerprint.difference(&mine.fingerprint, &mine.boundaries) {
+            return Err(error(path, why));
         }
         if theirs.params != mine.params {
             return Err(error(

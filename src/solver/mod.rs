@@ -30,6 +30,7 @@
 mod checkpoint;
 mod params;
 mod rates;
+mod setup_check;
 
 pub use params::{
     ArtificialStress, ArtificialViscosity, HourglassControl, ParticleShifting, SolverParams, WallRepulsion,
@@ -107,6 +108,8 @@ pub struct Simulation<const D: usize, K: Kernel<D>> {
     /// Deformation gradient of solid particles from their reference configuration (hourglass
     /// control; identity elsewhere).
     defgrad: Vec<Tensor<D>>,
+    /// The particles and boundaries it was built with, for checkpoints.
+    fingerprint: checkpoint::Fingerprint,
 }
 
 /// Builds a [`Simulation`], validating everything it is given.
@@ -176,9 +179,14 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
         }
         let mut mat = Vec::with_capacity(materials.len());
         for m in &materials {
+            m.validate()?;
             check_positive(&format!("{}: rest density", m.name()), m.rest_density())?;
             check_positive(&format!("{}: sound speed", m.name()), m.sound_speed())?;
+            // The acoustic limit of the time step divides by it: a NaN would be ignored by the
+            // minimum and leave the step unbounded.
+            check_positive(&format!("{}: signal speed", m.name()), m.signal_speed())?;
             crate::error::check_non_negative(&format!("{}: viscosity", m.name()), m.pairwise_viscosity())?;
+            crate::error::check_non_negative(&format!("{}: kinematic viscosity", m.name()), m.kinematic_viscosity())?;
             mat.push(MatInfo {
                 rho0: m.rest_density(),
                 c0: m.sound_speed(),
@@ -224,7 +232,9 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
                 particles.fixed_mut()[i] = true;
             }
         }
+        let fingerprint = checkpoint::Fingerprint::new(&particles, &boundaries);
         let mut sim = Simulation {
+            fingerprint,
             particles,
             kernel,
             materials,
@@ -390,10 +400,11 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
     fn initialize(&mut self) -> Result<()> {
         self.wrap_positions();
         self.search_neighbours()?;
+        self.check_initial_density()?;
         self.prescribe();
         self.forces();
         self.dt = self.compute_dt();
-        self.check_sanity()?;
+        self.check_sanity(0)?;
         Ok(())
     }
 
@@ -470,8 +481,13 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         self.step_with(dt)
     }
 
-    /// Advances until `t_end`, shortening the last step to land on it exactly.
+    /// Advances until `t_end`, shortening the last step to land on it exactly. A `t_end` at or
+    /// before the current time takes no step and returns `Ok` (the run is already there); a NaN
+    /// or infinite one is refused with [`SphError::InvalidParameter`].
     pub fn run_until(&mut self, t_end: f64) -> Result<()> {
+        if !t_end.is_finite() {
+            return Err(SphError::param("t_end", t_end, "must be finite"));
+        }
         while self.time < t_end - 1e-12 * t_end.abs().max(self.dt) {
             let dt = self.dt.min(t_end - self.time);
             self.step_with(dt)?;
@@ -482,6 +498,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
     /// Advances by one step of the given size (≤ the stable step is the caller's responsibility).
     pub fn step_with(&mut self, dt: f64) -> Result<()> {
         check_positive("dt", dt)?;
+        // Before anything moves: a state changed between steps (a NaN put into one particle)
+        // is named where it is, before it spreads to the neighbours.
+        self.check_sanity(self.step + 1)?;
         let t0 = Instant::now();
         self.kick(0.5 * dt);
         self.time += 0.5 * dt;
@@ -490,6 +509,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         // velocity at the midpoint configuration: Störmer–Verlet for the acoustic (ρ, v) pair.
         self.midpoint_rates(dt);
         self.drift(dt);
+        // Before the boundaries copy or classify a broken particle (a lifecycle copy of a NaN
+        // density would be refused as bad input).
+        self.check_sanity(self.step + 1)?;
         self.time += 0.5 * dt;
         self.dt = dt;
         self.run_hooks(false)?;
@@ -523,7 +545,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         self.kick(0.5 * dt);
         self.prescribe();
         self.step += 1;
-        self.check_sanity()?;
+        self.check_sanity(self.step)?;
         self.dt = self.compute_dt();
         let integrated = self.particles.alive_indices().filter(|&i| self.particles.status()[i].is_integrated()).count();
         self.timings.steps += 1;
@@ -574,7 +596,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let shifts = &mut self.wall_scratch;
         let p = &self.particles;
         let (pos, rho, mass, h, status, alive) = (p.pos(), p.rho(), p.mass(), p.h(), p.status(), p.alive());
-        let (mat, material) = (&self.mat, p.material());
+        let (mat, material, group) = (&self.mat, p.material(), p.group());
         shifts.resize(p.len(), (0.0, 0.0));
         shifts.par_iter_mut().enumerate().for_each(|(i, out)| {
             *out = (rho[i], 0.0);
@@ -584,8 +606,8 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             // inherits its original's density, so without the filter an inlet's density error
             // accumulates over the generations (in the carotid at 0.5 mm a slow new-born by
             // the wall reached ρ/ρ0 = 1.94 by t = 0.46 s and the run blew up).
-            if !alive[i] || !matches!(status[i], LifeStatus::Adult | LifeStatus::NewBorn) || mat[material[i]].has_state
-            {
+            let new_born = status[i] == LifeStatus::NewBorn;
+            if !alive[i] || !(new_born || status[i] == LifeStatus::Adult) || mat[material[i]].has_state {
                 return;
             }
             let w0 = kernel.w(0.0, h[i]);
@@ -593,6 +615,15 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             for &j in nl.of(i) {
                 let j = j as usize;
                 if status[j].is_marker() || mat[material[j]].has_state {
+                    continue;
+                }
+                // A new-born is averaged with its own inlet's new-borns only. Its density
+                // above the adults' ahead of it is the pressure that pushes the prescribed
+                // inflow into the vessel: averaged with those adults (and the mothers, which
+                // mirror them) it bled away every filter, and the 3D pipe filled from empty
+                // ran 14 % slow with 11 % more mass in than out (lifecycle_3d: 0.0 % and
+                // 2.5 % with the inlet's own average).
+                if new_born && (status[j] != LifeStatus::NewBorn || group[j] != group[i]) {
                     continue;
                 }
                 let w = kernel.w(pb.min_image(pos[i] - pos[j]).norm(), 0.5 * (h[i] + h[j]));
@@ -736,36 +767,62 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         dt.min(prm.max_dt)
     }
 
-    /// Stops a blown-up run: NaN anywhere, or a density outside the band, names step and particle.
-    fn check_sanity(&self) -> Result<()> {
+    /// Stops a blown-up run: NaN anywhere, or a density outside the band, naming step, time and
+    /// the particle where it most likely started.
+    ///
+    /// A NaN spreads within one step from the particle that carries it to its neighbours'
+    /// densities and to the wall dummies that extrapolate from them, so the first bad slot is
+    /// often a wall particle far down the chain. The culprit is chosen by how it failed, most
+    /// telling first: a non-finite position or velocity (the origin: its neighbours only catch
+    /// a NaN density or pressure from it), then a non-finite density or pressure, then the
+    /// density furthest outside the band; integrated particles (adults, new-borns) and dying
+    /// ones before walls and mothers, whose values are copied from the fluid; the lowest slot
+    /// among equals.
+    fn check_sanity(&self, step: u64) -> Result<()> {
         let p = &self.particles;
         let (lo, hi) = self.params.density_band;
-        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
+        let finite = |v: &Vector<D>| v.iter().all(|x| x.is_finite());
+        // Lower is worse: (severity class, how far out of the band, negated, slot).
+        let rank = |i: usize| -> Option<(u8, u8, f64, usize)> {
             if !p.alive()[i] || p.status()[i].is_marker() {
-                return false;
+                return None;
             }
             let ratio = p.rho()[i] / self.mat[p.material()[i]].rho0;
-            !(p.pos()[i].iter().all(|x| x.is_finite())
-                && p.vel()[i].iter().all(|x| x.is_finite())
-                && p.p()[i].is_finite()
-                && ratio >= lo
-                && ratio <= hi)
-        });
-        if let Some(i) = bad {
-            let ratio = p.rho()[i] / self.mat[p.material()[i]].rho0;
-            let reason = if !p.pos()[i].iter().chain(p.vel()[i].iter()).all(|x| x.is_finite()) || !p.p()[i].is_finite()
-            {
-                "position, velocity or pressure is NaN or infinite".to_string()
+            let derived = u8::from(p.status()[i].is_wall_like());
+            if !finite(&p.pos()[i]) || !finite(&p.vel()[i]) {
+                Some((0, derived, 0.0, i))
+            } else if !p.p()[i].is_finite() || !ratio.is_finite() {
+                Some((1, derived, 0.0, i))
+            } else if ratio < lo || ratio > hi {
+                Some((2, derived, -(ratio / lo).ln().abs().max((ratio / hi).ln().abs()), i))
             } else {
-                format!("density ratio ρ/ρ0 = {ratio:.4} is outside [{lo}, {hi}]")
+                None
+            }
+        };
+        let worst = (0..p.len())
+            .into_par_iter()
+            .filter_map(rank)
+            .min_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)).then(a.2.total_cmp(&b.2)).then(a.3.cmp(&b.3)));
+        if let Some((class, _, _, i)) = worst {
+            let ratio = p.rho()[i] / self.mat[p.material()[i]].rho0;
+            let reason = match class {
+                0 => format!(
+                    "position {:?} or velocity {:?} is NaN or infinite",
+                    p.pos()[i].as_slice(),
+                    p.vel()[i].as_slice()
+                ),
+                1 => format!("density {} or pressure {} is NaN or infinite", p.rho()[i], p.p()[i]),
+                _ => format!("density ratio ρ/ρ0 = {ratio:.4} is outside [{lo}, {hi}]"),
             };
             return Err(SphError::BlowUp {
-                step: self.step,
+                step,
                 time: self.time,
                 id: p.id()[i],
                 slot: i,
                 position: p.pos()[i].as_slice().to_vec(),
-                reason: format!("{} particle: {reason}", format!("{:?}", p.status()[i]).to_lowercase()),
+                status: p.status()[i],
+                neighbours: self.neighbours.of(i).len(),
+                reason,
             });
         }
         if !self.dt.is_finite() && self.step > 0 {

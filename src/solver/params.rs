@@ -155,6 +155,9 @@ pub struct SolverParams<const D: usize> {
     /// Re-initialise the density of fluid adults and new-borns (solids keep theirs, and are
     /// left out of the fluid's sums) every this many steps with the Shepard-filtered
     /// summation `ρ_i = Σ m_j W_ij / Σ (m_j/ρ_j) W_ij` (Colagrossi & Landrini 2003); 0: never.
+    /// A new-born's sum runs over the new-borns of its own inlet only, so that the inlet's
+    /// density, whose excess over the fluid ahead drives the prescribed inflow, is smoothed
+    /// across the inlet but not averaged away.
     /// A kernel average normalised by the particle volumes, exact for a uniform density: it
     /// removes the density noise the continuity equation accumulates when particles are born,
     /// deleted, or fill an empty vessel.
@@ -229,9 +232,17 @@ impl<const D: usize> SolverParams<D> {
                 return Err(SphError::param(format!("body_force[{k}]"), *g, "must be finite"));
             }
         }
-        check_positive("cfl", self.cfl)?;
-        check_positive("viscous_cfl", self.viscous_cfl)?;
-        check_positive("force_cfl", self.force_cfl)?;
+        // Upper bounds past which the explicit leapfrog cannot be stable: a sound wave crossing
+        // more than a smoothing length per step, an explicit diffusion step past its limit
+        // (ν dt/h² ≤ 1/2 even in 1D), a body crossing more than h/2 from rest per step.
+        for (name, value, max) in
+            [("cfl", self.cfl, 1.0), ("viscous_cfl", self.viscous_cfl, 0.5), ("force_cfl", self.force_cfl, 1.0)]
+        {
+            check_positive(name, value)?;
+            if value > max {
+                return Err(SphError::param(name, value, format!("must be at most {max}: no larger step is stable")));
+            }
+        }
         if self.max_dt.is_nan() || self.max_dt <= 0.0 {
             return Err(SphError::param("max_dt", self.max_dt, "must be > 0 (may be infinite)"));
         }
