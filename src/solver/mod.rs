@@ -95,6 +95,8 @@ pub struct Simulation<const D: usize, K: Kernel<D>> {
     vel_seen: Vec<Vector<D>>,
     /// Velocity corrections of a shift, applied after every shift is known.
     shift_dv: Vec<Vector<D>>,
+    /// Density changes of a shift (the change of each particle's kernel sum).
+    shift_drho: Vec<f64>,
     /// Velocity a solid particle shows its fluid neighbours: mirrored for no-slip, as a wall's.
     solid_seen: Vec<Vector<D>>,
     /// Extra stress used in the momentum equation.
@@ -250,6 +252,7 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
             timings: Timings::default(),
             vel_seen: Vec::new(),
             shift_dv: Vec::new(),
+            shift_drho: Vec::new(),
             solid_seen: Vec::new(),
             tau: Vec::new(),
             wall_scratch: Vec::new(),
@@ -736,7 +739,38 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             }
         });
         let (shifts, dvs) = (&*shifts, &*dvs);
+        // The continuity density follows the particle volumes as the flow moves the particles
+        // (its rate is the time derivative of the kernel sum along the velocity), so it must
+        // also follow them as the shift moves them: otherwise it records every disordering by
+        // the flow, which raises the kernel sum, and none of the shift's regularisation, which
+        // lowers it. A closed lid-driven cavity (Re 100, 40 across, δ-SPH 0.1) gained 0.75 %
+        // of mean density per L/U; the linearised change (−ρ ∇·δr) overshot to −0.3 % per L/U.
+        // The exact change of the kernel sum keeps it within 0.1 % (tests/shifting_mass.rs).
+        let drho = &mut self.shift_drho;
+        drho.resize(p.len(), 0.0);
+        drho.par_iter_mut().enumerate().for_each(|(i, dr)| {
+            *dr = 0.0;
+            let mi = material[i];
+            if !alive[i] || !status[i].is_integrated() || mat[mi].has_state {
+                return;
+            }
+            for &j in nl.of(i) {
+                let j = j as usize;
+                let moved = shifts[i] - shifts[j];
+                if status[j].is_marker() || moved == Vector::<D>::zeros() {
+                    continue;
+                }
+                let r = pb.min_image(pos[i] - pos[j]);
+                let hb = 0.5 * (h[i] + h[j]);
+                let dw = kernel.w(pb.min_image(r + moved).norm(), hb) - kernel.w(r.norm(), hb);
+                // The continuity equation's weights: a neighbour of another material by its volume.
+                let weight = if material[j] == mi { mass[j] } else { rho[i] * mass[j] / rho[j] };
+                *dr += weight * dw;
+            }
+        });
+        let drho = &*drho;
         let f = self.particles.fields();
+        f.rho.par_iter_mut().zip(drho.par_iter()).for_each(|(r, d)| *r += d);
         f.pos.par_iter_mut().enumerate().for_each(|(i, x)| *x = pb.wrap(*x + shifts[i]));
         if s.correct_velocity {
             f.vel.par_iter_mut().zip(dvs.par_iter()).for_each(|(v, dv)| *v += dv);

@@ -19,7 +19,10 @@ pub struct ArtificialViscosity {
 /// with `Δx_i = (m_i/ρ_i)^{1/D}`. As in δ⁺-SPH (Sun et al. 2017) the velocity scale `U` is the
 /// largest particle speed, not the local one, so that particles are also kept regular at
 /// stagnation points, where the flow stretches the distribution most and the local speed is nil.
-/// Not for free surfaces, where it would push particles out.
+/// Each particle's density changes by what the shift does to its kernel sum,
+/// `Δρ_i = Σ_j m_j [W(|r_ij + δr_i − δr_j|) − W(|r_ij|)]`, as the continuity equation changes it
+/// when the flow moves the particles; without it a closed cavity gained 0.75 % of mean density
+/// per L/U. Not for free surfaces, where it would push particles out.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ParticleShifting {
     /// Diffusion coefficient A. With `dt = CFL h/c0`, A = 4 is the δ⁺-SPH strength
