@@ -754,6 +754,19 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             if !alive[i] || !status[i].is_integrated() || mat[mi].has_state {
                 return;
             }
+            // Where the support holds particles that the continuity equation does not treat as
+            // moving fluid (dying particles, frozen at an outlet; mothers; new-borns of a
+            // prescribed velocity; solids), the kernel sum is not what the density integrates,
+            // and a particle beside the laminar step's outlet was driven to ρ/ρ0 = 0.49 (t = 3.3
+            // h/U): the summation density's rule, interior adults only.
+            let interior = nl.of(i).iter().all(|&j| {
+                let j = j as usize;
+                status[j].is_marker()
+                    || (matches!(status[j], LifeStatus::Adult | LifeStatus::Wall) && material[j] == mi)
+            });
+            if status[i] != LifeStatus::Adult || !interior {
+                return;
+            }
             for &j in nl.of(i) {
                 let j = j as usize;
                 let moved = shifts[i] - shifts[j];
