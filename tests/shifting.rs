@@ -37,8 +37,10 @@ fn velocity_misfit(correct_velocity: bool) -> (f64, f64) {
     let p = sim.particles();
     let before: std::collections::HashMap<u64, Vector<2>> =
         p.alive_indices().map(|i| (p.id()[i], p.pos()[i])).collect();
-    // The shift scales with dt, the pressure that the disorder builds with dt².
-    let dt = 1e-4;
+    // The shift scales with dt, the pressure that the disorder builds with dt², and so does the
+    // pressure of the density change the shift itself makes (Δρ ∝ δr ∝ dt, felt over dt/2):
+    // at 1e-4 that kick was a fifth of the uncorrected misfit.
+    let dt = 2e-5;
     sim.step_with(dt).unwrap();
     let p = sim.particles();
     let (mut misfit, mut moved) = (0.0, 0.0);
