@@ -746,6 +746,10 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         // lowers it. A closed lid-driven cavity (Re 100, 40 across, δ-SPH 0.1) gained 0.75 %
         // of mean density per L/U; the linearised change (−ρ ∇·δr) overshot to −0.3 % per L/U.
         // The exact change of the kernel sum keeps it within 0.1 % (tests/shifting_mass.rs).
+        // With the summation density the interior adults' density follows the kernel sum
+        // already (relaxed over τ); adding the shift's change as well made a disordered periodic
+        // channel (tests/summation_relaxation.rs) 3.6 times noisier (0.0136 U against 0.0038).
+        let summation = self.params.summation_density;
         let drho = &mut self.shift_drho;
         drho.resize(p.len(), 0.0);
         drho.par_iter_mut().enumerate().for_each(|(i, dr)| {
@@ -764,7 +768,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 status[j].is_marker()
                     || (matches!(status[j], LifeStatus::Adult | LifeStatus::Wall) && material[j] == mi)
             });
-            if status[i] != LifeStatus::Adult || !interior {
+            if status[i] != LifeStatus::Adult || !interior || summation {
                 return;
             }
             for &j in nl.of(i) {

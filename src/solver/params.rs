@@ -22,7 +22,9 @@ pub struct ArtificialViscosity {
 /// Each particle's density changes by what the shift does to its kernel sum,
 /// `Δρ_i = Σ_j m_j [W(|r_ij + δr_i − δr_j|) − W(|r_ij|)]`, as the continuity equation changes it
 /// when the flow moves the particles; without it a closed cavity gained 0.75 % of mean density
-/// per L/U. Not for free surfaces, where it would push particles out.
+/// per L/U. Interior adults only (neighbours adults and walls), and not with
+/// [`SolverParams::summation_density`], whose density follows the kernel sum already. Not for
+/// free surfaces, where it would push particles out.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ParticleShifting {
     /// Diffusion coefficient A. With `dt = CFL h/c0`, A = 4 is the δ⁺-SPH strength
