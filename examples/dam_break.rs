@@ -180,6 +180,14 @@ fn run<const D: usize>(args: &Args) -> sphkit::Result<bool> {
         }
     }
     let ok = escaped == 0 && ritter_ok;
+    let tm = sim.timings();
+    println!(
+        "  time by pass: rates {:.2} s, forces {:.2} s, search {:.2} s, the rest {:.2} s",
+        tm.rates.as_secs_f64(),
+        tm.forces.as_secs_f64(),
+        tm.search.as_secs_f64(),
+        (tm.total - tm.rates - tm.forces - tm.search).as_secs_f64()
+    );
     println!(
         "  {:.3e} fluid particle-steps/s, {:.1} % of the time in neighbour search ({} steps in {wall:.2} s)",
         rate,

@@ -17,6 +17,15 @@ pub trait Kernel<const D: usize>: Send + Sync {
     /// Radial derivative `∂W/∂r` at distance `r ≥ 0` (zero at `r = 0`).
     fn dw_dr(&self, r: f64, h: f64) -> f64;
 
+    /// `(∂W/∂r)/r` at distance `r > 0`, zero outside the support, so that
+    /// `∇_i W = (x_i − x_j) · gradient_factor(r, h)`: what the pair sums take. The default
+    /// divides [`dw_dr`](Self::dw_dr) by `r`; a kernel whose derivative carries a factor `r`
+    /// (the Wendland functions) overrides it to spare the pair loops a division.
+    #[inline]
+    fn gradient_factor(&self, r: f64, h: f64) -> f64 {
+        self.dw_dr(r, h) / r
+    }
+
     /// Gradient `∇_i W(x_i − x_j)` for separation `rij = x_i − x_j` with length `r > 0`.
     #[inline]
     fn grad_w(&self, rij: &Vector<D>, r: f64, h: f64) -> Vector<D> {

@@ -36,6 +36,7 @@ pub mod output;
 pub mod particles;
 pub mod solver;
 pub mod status;
+pub mod terms;
 
 /// The linear-algebra crate sphkit's vectors and tensors come from.
 pub use nalgebra;
@@ -52,3 +53,4 @@ pub use solver::{
     SimulationBuilder, SolverParams, Timings, WallContinuity, WallRepulsion, WallViscosity,
 };
 pub use status::LifeStatus;
+pub use terms::{PairContext, PairForce, PairGeometry};

@@ -3,7 +3,8 @@
 
 use sphkit::geometry::lattice;
 use sphkit::{
-    BruteForce, CellList, KdTreeSearch, NeighbourList, NeighbourSearch, ParticleInit, Particles, PeriodicBox, Vector,
+    BruteForce, CellList, KdTreeSearch, LifeStatus, NeighbourList, NeighbourSearch, ParticleInit, Particles,
+    PeriodicBox, Vector,
 };
 
 /// Small deterministic generator (xorshift), so the test needs no extra dependency.
@@ -45,14 +46,39 @@ fn lists<const D: usize>(
     out
 }
 
+/// The neighbours of slot `i`, after checking that its row (candidates included) is sorted and
+/// names live slots only, and not `i` itself.
+fn neighbours_of<const D: usize>(nl: &NeighbourList, p: &Particles<D>, i: usize) -> Vec<u32> {
+    let row = nl.row(i);
+    assert!(row.windows(2).all(|w| w[0] < w[1]), "row {i} is not sorted: {row:?}");
+    assert!(row.iter().all(|&j| j as usize != i && p.is_alive(j as usize)), "row {i} names itself or a dead slot");
+    nl.of(i).collect()
+}
+
 fn check_all<const D: usize>(p: &Particles<D>, support: f64, pb: &PeriodicBox<D>, label: &str) {
     let reference = lists(&mut BruteForce, p, support, pb);
     assert!(reference.total_pairs() > 0, "{label}: no pairs at all");
     let mut cell = CellList::<D>::new();
     let mut kd = KdTreeSearch::new();
+    let uniform_h = p.alive_indices().all(|i| p.h()[i] == p.max_h());
     for (name, got) in [("cell list", lists(&mut cell, p, support, pb)), ("kd tree", lists(&mut kd, p, support, pb))] {
+        if uniform_h && name == "cell list" {
+            // With one h, a fresh search's candidates are the particles within the radius
+            // widened by the skin, and no others.
+            let wide = lists(&mut BruteForce, p, support * (1.0 + CellList::<D>::DEFAULT_SKIN), pb);
+            assert!(
+                got.total_entries() <= wide.total_pairs(),
+                "{label}: {name} holds {} entries, {} pairs lie within the skin",
+                got.total_entries(),
+                wide.total_pairs()
+            );
+        }
         for i in 0..p.len() {
-            assert_eq!(got.of(i), reference.of(i), "{label}: {name} differs from brute force for particle {i}");
+            assert_eq!(
+                neighbours_of(&got, p, i),
+                reference.of(i).collect::<Vec<_>>(),
+                "{label}: {name} differs from brute force for particle {i}"
+            );
         }
     }
 }
@@ -149,12 +175,16 @@ fn counterflow<const D: usize>(p: &mut Particles<D>, rng: &mut Rng, step: f64, p
 
 /// The cell list's kept candidate lists (its skin) follow moving particles, spawns, deletions,
 /// slot reuse and re-sorts of the store exactly: after every move its lists are brute force's,
-/// while most searches only filter the candidates.
+/// while most searches only filter the candidates. Some particles turn into walls and back, whose
+/// pairs with other walls are not kept.
 fn kept_lists_follow_motion<const D: usize>(pb: PeriodicBox<D>, label: &str) {
     let n = [0, 150, 400, 800][D];
     let mut p = random_set::<D>(n, 1.0, (0.04, 0.08), 11 + D as u64);
     let mut rng = Rng(77 + D as u64);
     let mut cell = CellList::<D>::new();
+    // The candidates live in the table behind the neighbours: searched into the same table,
+    // as the solver does.
+    let mut got = NeighbourList::new();
     let mut filtered_only = 0;
     let steps = 120;
     for step in 0..steps {
@@ -171,22 +201,66 @@ fn kept_lists_follow_motion<const D: usize>(pb: PeriodicBox<D>, label: &str) {
                 p.spawn(ParticleInit::new(x, 1.0, 1.0, 0.04 + 0.04 * rng.next())).unwrap();
             }
         }
+        if step % 5 == 1 {
+            // A particle turns into a wall, or back: its pairs with walls go, or come back.
+            let alive: Vec<usize> = p.alive_indices().collect();
+            let i = alive[(rng.next() * alive.len() as f64) as usize];
+            p.status_mut()[i] = if p.status()[i] == LifeStatus::Wall { LifeStatus::Adult } else { LifeStatus::Wall };
+        }
         if step % 25 == 24 {
             let mut order: Vec<usize> = p.alive_indices().collect();
             order.reverse();
             p.reorder(&order).unwrap();
         }
         let builds = cell.candidate_builds();
-        let got = lists(&mut cell, &p, 2.0, &pb);
+        cell.search(&p, 2.0, &pb, &mut got).unwrap();
         if cell.candidate_builds() == builds {
             filtered_only += 1;
         }
         let reference = lists(&mut BruteForce, &p, 2.0, &pb);
         for i in 0..p.len() {
-            assert_eq!(got.of(i), reference.of(i), "{label}: search {step}, particle {i}");
+            assert_eq!(
+                neighbours_of(&got, &p, i),
+                reference.of(i).collect::<Vec<_>>(),
+                "{label}: search {step}, particle {i}"
+            );
         }
     }
     assert!(filtered_only >= steps / 2, "{label}: only {filtered_only} of {steps} searches kept the candidate lists");
+
+    let walls = p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Wall).count();
+    assert!(walls >= 3, "{label}: {walls} walls at the end");
+}
+
+/// Two fixed boundary particles (walls, mothers, killers) are never each other's neighbours in
+/// any search; a wall and a fluid particle are.
+#[test]
+fn pairs_of_fixed_boundary_particles_are_not_stored() {
+    let mut p = lattice_set::<2>(1.0, 0.1, 0.15);
+    let n = p.len();
+    for i in 0..n {
+        p.status_mut()[i] = match i % 4 {
+            0 => LifeStatus::Wall,
+            1 => LifeStatus::Mother,
+            2 => LifeStatus::Killer,
+            _ => LifeStatus::Adult,
+        };
+    }
+    for s in [&mut CellList::<2>::new() as &mut dyn NeighbourSearch<2>, &mut KdTreeSearch::new(), &mut BruteForce] {
+        let nl = lists(s, &p, 2.0, &PeriodicBox::none());
+        let (mut fixed_fixed, mut fixed_fluid) = (0, 0);
+        for i in 0..n {
+            for j in nl.of(i) {
+                match (p.status()[i] == LifeStatus::Adult, p.status()[j as usize] == LifeStatus::Adult) {
+                    (false, false) => fixed_fixed += 1,
+                    (true, false) | (false, true) => fixed_fluid += 1,
+                    _ => {}
+                }
+            }
+        }
+        assert_eq!(fixed_fixed, 0, "{}: pairs of two fixed boundary particles stored", s.name());
+        assert!(fixed_fluid > 0, "{}: no pair of a fluid and a fixed boundary particle", s.name());
+    }
 }
 
 #[test]

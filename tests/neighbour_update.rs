@@ -1,5 +1,5 @@
-//! After an inlet's copies and an outlet's deaths, the solver updates the neighbour lists of the
-//! changed slots only; the lists must be exactly those of a full search. A laminar step with the
+//! After an inlet's copies and an outlet's deaths, the search updates the candidate lists of the
+//! changed slots only; the neighbours in them must be exactly those of a full search. A laminar step with the
 //! plain continuity scheme (lifecycle inlet and outlet, no shifting, so no particle moves after
 //! the search) is compared with a brute-force search after every step, from the moment its
 //! first particles reach the outlet.
@@ -29,7 +29,7 @@ fn lists_after_spawns_and_deaths_are_those_of_a_full_search() {
         BruteForce.search(sim.particles(), support, sim.periodic(), &mut fresh).unwrap();
         let p = sim.particles();
         for i in 0..p.len() {
-            assert_eq!(sim.neighbours().of(i), fresh.of(i), "step {step}: slot {i}'s neighbours differ");
+            assert!(sim.neighbours().of(i).eq(fresh.of(i)), "step {step}: slot {i}'s neighbours differ");
         }
     }
     // Births and deaths both happened, so the update was exercised, not bypassed.

@@ -236,7 +236,7 @@ fn tension_lattice<const D: usize>(artificial_stress: bool, hourglass: bool) -> 
     let pb = sim.periodic();
     let mut dmin = f64::INFINITY;
     for i in p.alive_indices() {
-        for &j in sim.neighbours().of(i) {
+        for j in sim.neighbours().of(i) {
             let j = j as usize;
             if j != i {
                 dmin = dmin.min(pb.min_image(p.pos()[i] - p.pos()[j]).norm());

@@ -274,7 +274,7 @@ impl<const D: usize> Lifecycle<D> {
     ) -> Option<usize> {
         let (pos, status, group) = (p.pos(), p.status(), p.group());
         let dist2 = |x: &Vector<D>| periodic.min_image(pos[i] - x).norm_squared();
-        let neighbours = || nl.of(i).iter().map(|&j| j as usize);
+        let neighbours = || nl.of(i).map(|j| j as usize);
         let (mother, d_mother) = neighbours()
             .filter(|&j| status[j] == LifeStatus::Mother)
             .map(|j| (j, dist2(&pos[j])))
@@ -302,7 +302,7 @@ fn contact<const D: usize>(
     kind: LifeStatus,
 ) -> Option<usize> {
     let (pos, h, status) = (p.pos(), p.h(), p.status());
-    nl.of(i).iter().map(|&j| j as usize).find(|&j| {
+    nl.of(i).map(|j| j as usize).find(|&j| {
         status[j] == kind && {
             let rc = ctx_support * h[j];
             periodic.min_image(pos[i] - pos[j]).norm_squared() < rc * rc

@@ -174,6 +174,21 @@ impl<const D: usize> Kernel<D> for WendlandC2 {
             _ => 21.0 / (16.0 * PI * h * h * h * h) * (-5.0 * q * t * t * t),
         }
     }
+
+    /// The derivative's factor `q = r/h` cancels the division by `r`: `(∂W/∂r)/r` is
+    /// `−15/(8h³) t²`, `−35/(4π h⁴) t³`, `−105/(16π h⁵) t³` in 1D, 2D, 3D with `t = 1 − q/2`
+    /// (one division, for `1/h`, and no branch: `t` is clamped at 0 outside the support).
+    #[inline]
+    fn gradient_factor(&self, r: f64, h: f64) -> f64 {
+        let inv_h = 1.0 / h;
+        let t = (1.0 - 0.5 * r * inv_h).max(0.0);
+        let h2 = inv_h * inv_h;
+        match D {
+            1 => -15.0 / 8.0 * h2 * inv_h * t * t,
+            2 => -35.0 / (4.0 * PI) * h2 * h2 * t * t * t,
+            _ => -105.0 / (16.0 * PI) * h2 * h2 * inv_h * t * t * t,
+        }
+    }
 }
 
 /// erf(3), for the normalisation of the truncated Gaussian.

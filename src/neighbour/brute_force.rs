@@ -1,6 +1,4 @@
-use rayon::prelude::*;
-
-use super::{check_box, within_support, NeighbourList, NeighbourSearch};
+use super::{check_box, stores_pair, within_support, NeighbourList, NeighbourSearch};
 use crate::boundary::PeriodicBox;
 use crate::error::Result;
 use crate::particles::Particles;
@@ -22,14 +20,13 @@ impl<const D: usize> NeighbourSearch<D> for BruteForce {
         out: &mut NeighbourList,
     ) -> Result<()> {
         check_box(periodic, support * particles.max_h())?;
-        let (pos, h, alive) = (particles.pos(), particles.h(), particles.alive());
-        let lists = out.prepare(particles.len(), particles.generation());
-        lists.par_iter_mut().enumerate().for_each(|(i, list)| {
+        let (pos, h, alive, status) = (particles.pos(), particles.h(), particles.alive(), particles.status());
+        out.build(particles.len(), particles.generation(), |i, list| {
             if !alive[i] {
                 return;
             }
             for j in 0..pos.len() {
-                if j != i && alive[j] {
+                if j != i && alive[j] && stores_pair(status[i], status[j]) {
                     let r2 = periodic.min_image(pos[i] - pos[j]).norm_squared();
                     if within_support(r2, h[i], h[j], support) {
                         list.push(j as u32);

@@ -1,6 +1,8 @@
 use rayon::prelude::*;
 
-use super::{check_box, for_each_index, replace_slots, within_support, NeighbourList, NeighbourSearch};
+use super::{
+    check_box, for_each_index, is_fixed_boundary, stores_pair, within_support, NeighbourList, NeighbourSearch,
+};
 use crate::boundary::PeriodicBox;
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
@@ -58,23 +60,54 @@ impl<const D: usize> Default for CellList<D> {
     }
 }
 
-/// Candidate (Verlet) lists: every pair whose reference positions lie within `radius`, each list
-/// sorted by slot. A particle's reference position is where it was when the lists were built (or
-/// when it was spawned), so a pair outside them is still farther apart than `radius` minus the
-/// two displacements since.
+/// Candidate (Verlet) lists, kept in the rows of the neighbour table behind each slot's
+/// neighbours: every pair whose reference positions lie within `radius`. A particle's reference
+/// position is where it was when the lists were built (or when it was spawned), so a pair outside
+/// them is still farther apart than `radius` minus the two displacements since.
 #[derive(Debug, Clone, Default)]
 struct Verlet<const D: usize> {
     /// Whether the lists describe the particles (false before the first build).
     built: bool,
-    lists: Vec<Vec<u32>>,
+    /// Marks the table that holds these candidates ([`NeighbourList`]'s owner).
+    token: u64,
     reference: Vec<crate::dim::Vector<D>>,
-    /// (alive, id) of each slot at the last search, to find the slots spawned or deleted since.
-    slots: Vec<(bool, u64)>,
+    /// What each slot held at the last search, to find the slots spawned, deleted or turned into
+    /// (or out of) fixed boundary particles since.
+    slots: Vec<SlotTag>,
     radius: f64,
     periodic: Option<PeriodicBox<D>>,
     /// Times the lists were built from the cells.
     builds: u64,
+    /// The slots changed since the last search (scratch).
+    changed: Vec<usize>,
+    /// A spawned particle's candidates (scratch).
+    found: Vec<usize>,
+    row: Vec<u32>,
 }
+
+/// What a slot held at a search: the lists of a slot whose tag changed are rebuilt.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct SlotTag {
+    alive: bool,
+    id: u64,
+    /// A fixed boundary particle, whose pairs with other such particles are not kept.
+    fixed_boundary: bool,
+}
+
+impl SlotTag {
+    const DEAD: Self = Self { alive: false, id: 0, fixed_boundary: false };
+
+    fn of<const D: usize>(p: &Particles<D>, i: usize) -> Self {
+        if p.alive()[i] {
+            Self { alive: true, id: p.id()[i], fixed_boundary: is_fixed_boundary(p.status()[i]) }
+        } else {
+            Self::DEAD
+        }
+    }
+}
+
+/// Marks each build of candidate lists, so that a search knows its own in a table.
+static NEXT_TOKEN: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 /// More changed slots than this since the last search and the lists are rebuilt: each spawned
 /// particle is tested against every slot.
@@ -279,61 +312,61 @@ impl<const D: usize> CellList<D> {
         Ok(grid)
     }
 
-    /// Fills `lists[i]` of each live `i` with the particles in the cells around it that `accept`
-    /// (squared minimum-image distance, `h_i`, `h_j`), sorted by slot.
-    fn scan(
+    /// Pushes onto `list` the particles in the cells around live particle `i` that the pair
+    /// rule's status test keeps ([`stores_pair`]) and that `accept` (squared minimum-image
+    /// distance, `h_i`, `h_j`), sorted by slot if `sort` (unsorted when only the length is wanted).
+    #[allow(clippy::too_many_arguments)]
+    fn scan_row(
         &self,
         grid: &Grid<D>,
         particles: &Particles<D>,
         periodic: &PeriodicBox<D>,
-        lists: &mut [Vec<u32>],
-        accept: impl Fn(f64, f64, f64) -> bool + Sync,
+        i: usize,
+        list: &mut Vec<u32>,
+        accept: &(impl Fn(f64, f64, f64) -> bool + Sync),
+        sort: bool,
     ) {
-        let (pos, h, alive) = (particles.pos(), particles.h(), particles.alive());
+        let (pos, h, status) = (particles.pos(), particles.h(), particles.status());
         let wraps = periodic.any();
-        lists.par_iter_mut().enumerate().for_each(|(i, list)| {
-            if !alive[i] {
-                return;
+        let (xi, hi, si) = (pos[i], h[i], status[i]);
+        let c = grid.coords(&xi);
+        let cands: [([u64; STENCIL], usize); D] = std::array::from_fn(|k| grid.axis_candidates(k, c[k]));
+        // Along the first axis the candidate cells form at most two runs of consecutive keys
+        // (two where a periodic axis wraps), each one range of `sorted`.
+        let (first, n_first) = cands[0];
+        let mut runs = [(0u64, 0u64); STENCIL];
+        let mut n_runs = 0;
+        for &v in &first[..n_first] {
+            if n_runs > 0 && runs[n_runs - 1].1 + 1 == v {
+                runs[n_runs - 1].1 = v;
+            } else {
+                runs[n_runs] = (v, v);
+                n_runs += 1;
             }
-            let (xi, hi) = (pos[i], h[i]);
-            let c = grid.coords(&xi);
-            let cands: [([u64; STENCIL], usize); D] = std::array::from_fn(|k| grid.axis_candidates(k, c[k]));
-            // Along the first axis the candidate cells form at most two runs of consecutive keys
-            // (two where a periodic axis wraps), each one range of `sorted`.
-            let (first, n_first) = cands[0];
-            let mut runs = [(0u64, 0u64); STENCIL];
-            let mut n_runs = 0;
-            for &v in &first[..n_first] {
-                if n_runs > 0 && runs[n_runs - 1].1 + 1 == v {
-                    runs[n_runs - 1].1 = v;
-                } else {
-                    runs[n_runs] = (v, v);
-                    n_runs += 1;
+        }
+        let mut lens: [usize; D] = std::array::from_fn(|k| cands[k].1);
+        lens[0] = n_runs;
+        for_each_index::<D>(lens, |idx| {
+            let mut cell: [u64; D] = std::array::from_fn(|k| cands[k].0[idx[k]]);
+            let (a, b) = runs[idx[0]];
+            cell[0] = a;
+            let key = grid.key(&cell);
+            let range = self.keys_range(key, key + (b - a));
+            let (xs, hs, slots) = (&self.sorted_pos[range.clone()], &self.sorted_h[range.clone()], &self.sorted[range]);
+            for ((xj, &hj), &j) in xs.iter().zip(hs).zip(slots) {
+                let d = xi - xj;
+                let r2 = if wraps { periodic.min_image(d).norm_squared() } else { d.norm_squared() };
+                if accept(r2, hi, hj) && j != i && stores_pair(si, status[j]) {
+                    list.push(j as u32);
                 }
             }
-            let mut lens: [usize; D] = std::array::from_fn(|k| cands[k].1);
-            lens[0] = n_runs;
-            for_each_index::<D>(lens, |idx| {
-                let mut cell: [u64; D] = std::array::from_fn(|k| cands[k].0[idx[k]]);
-                let (a, b) = runs[idx[0]];
-                cell[0] = a;
-                let key = grid.key(&cell);
-                let range = self.keys_range(key, key + (b - a));
-                let (xs, hs, slots) =
-                    (&self.sorted_pos[range.clone()], &self.sorted_h[range.clone()], &self.sorted[range]);
-                for ((xj, &hj), &j) in xs.iter().zip(hs).zip(slots) {
-                    let d = xi - xj;
-                    let r2 = if wraps { periodic.min_image(d).norm_squared() } else { d.norm_squared() };
-                    if accept(r2, hi, hj) && j != i {
-                        list.push(j as u32);
-                    }
-                }
-            });
-            // Cells come in increasing key order (but for periodic wrap-around), and after the
-            // solver's periodic re-sort of the store slots follow cells: the list is a few
-            // ascending runs, which the stable sort merges in about linear time.
-            list.sort();
         });
+        // Cells come in increasing key order (but for periodic wrap-around), and after the
+        // solver's periodic re-sort of the store slots follow cells: the list is a few
+        // ascending runs, which the stable sort merges in about linear time.
+        if sort {
+            list.sort();
+        }
     }
 
     /// The interaction radius widened by the skin, held below half of every periodic box length
@@ -348,29 +381,44 @@ impl<const D: usize> CellList<D> {
         radius
     }
 
-    /// Brings the candidate lists up to date with the slots spawned or deleted since the last
-    /// search and tells whether they still hold every pair within `rc`: false when they were
-    /// never built, the box or the radius changed, too many slots changed, or some particle moved
-    /// half the skin. The lists are left inconsistent only when the answer is false.
-    fn keep_candidates(&mut self, particles: &Particles<D>, rc: f64, periodic: &PeriodicBox<D>) -> bool {
+    /// Brings the candidate lists in `out` up to date with the slots spawned or deleted since
+    /// the last search and tells whether they still hold every pair within `rc`: false when they
+    /// were never built (or `out` holds another search's), the box or the radius changed, too
+    /// many slots changed, or some particle moved half the skin. The lists are left inconsistent
+    /// only when the answer is false.
+    fn keep_candidates(
+        &mut self,
+        particles: &Particles<D>,
+        rc: f64,
+        periodic: &PeriodicBox<D>,
+        out: &mut NeighbourList,
+    ) -> bool {
         let v = &mut self.verlet;
         let n = particles.len();
-        if !v.built || v.periodic != Some(*periodic) || rc >= v.radius || n < v.slots.len() {
+        if !v.built || out.owner() != v.token || v.periodic != Some(*periodic) || rc >= v.radius || n < v.slots.len() {
             return false;
         }
-        let (pos, alive, id) = (particles.pos(), particles.alive(), particles.id());
-        let changed: Vec<usize> = (0..n)
-            .filter(|&i| {
-                let was = v.slots.get(i).copied().unwrap_or((false, 0));
-                was.0 != alive[i] || (was.0 && was.1 != id[i])
-            })
-            .collect();
+        let (pos, alive, status) = (particles.pos(), particles.alive(), particles.status());
+        let mut changed = std::mem::take(&mut v.changed);
+        changed.clear();
+        changed.extend((0..n).filter(|&i| v.slots.get(i).is_none_or(|was| *was != SlotTag::of(particles, i))));
         if changed.len() > MAX_UPDATES {
+            v.changed = changed;
             return false;
         }
-        v.lists.resize_with(n, Vec::new);
+        out.resize(n);
         v.reference.resize(n, crate::dim::Vector::<D>::zeros());
-        v.slots.resize(n, (false, 0));
+        v.slots.resize(n, SlotTag::DEAD);
+        // What a changed slot held leaves the rows it was a candidate in.
+        for &r in &changed {
+            if v.slots[r].alive {
+                for k in 0..out.row(r).len() {
+                    let j = out.row(r)[k] as usize;
+                    out.remove(j, r as u32);
+                }
+            }
+            out.clear_row(r);
+        }
         // Spawned particles are placed at their present positions before any is tested, so that
         // two spawned together see each other; the relation (one radius for all pairs) is
         // symmetric.
@@ -380,17 +428,31 @@ impl<const D: usize> CellList<D> {
             }
         }
         let r2max = v.radius * v.radius;
-        let (reference, slots) = (&v.reference, &v.slots);
-        replace_slots(
-            &mut v.lists,
-            &changed,
-            |r| slots[r].0,
-            alive,
-            |a, j| periodic.min_image(reference[a] - reference[j]).norm_squared() < r2max,
-        );
-        for &i in &changed {
-            v.slots[i] = (alive[i], id[i]);
+        let reference = &v.reference;
+        for &a in &changed {
+            if !alive[a] {
+                continue;
+            }
+            let found = &mut v.found;
+            found.clear();
+            found.par_extend((0..n).into_par_iter().filter(|&j| {
+                j != a
+                    && alive[j]
+                    && stores_pair(status[a], status[j])
+                    && periodic.min_image(reference[a] - reference[j]).norm_squared() < r2max
+            }));
+            let found: &[usize] = found;
+            v.row.clear();
+            v.row.extend(found.iter().map(|&j| j as u32));
+            out.set_row(a, &v.row);
+            for &j in found {
+                out.insert(j, a as u32);
+            }
         }
+        for &i in &changed {
+            v.slots[i] = SlotTag::of(particles, i);
+        }
+        v.changed = changed;
         // A pair missing from the lists was at least `radius` apart at its reference positions,
         // so it is still farther apart than `rc` while each particle has moved less than half of
         // `radius - rc` (with a margin for rounding).
@@ -420,8 +482,9 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         let rc = support * particles.max_h();
         check_box(periodic, rc)?;
         let n = particles.len();
+        let alive = particles.alive();
         if particles.n_alive() == 0 {
-            out.prepare(n, particles.generation());
+            out.build(n, particles.generation(), |_, _| {});
             self.sorted.clear();
             self.order_grid = None;
             self.verlet.built = false;
@@ -434,49 +497,39 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         if radius <= rc {
             self.verlet.built = false;
             let grid = self.sort_into_cells(particles, lo, hi, rc, periodic)?;
-            let lists = out.prepare(n, particles.generation());
-            self.scan(&grid, particles, periodic, lists, |r2, hi, hj| within_support(r2, hi, hj, support));
+            let accept = |r2, hi, hj| within_support(r2, hi, hj, support);
+            out.build(n, particles.generation(), |i, list| {
+                if alive[i] {
+                    self.scan_row(&grid, particles, periodic, i, list, &accept, true);
+                }
+            });
             return Ok(());
         }
-        if !self.keep_candidates(particles, rc, periodic) {
+        if !self.keep_candidates(particles, rc, periodic, out) {
             self.verlet.built = false;
             let grid = self.sort_into_cells(particles, lo, hi, radius, periodic)?;
-            let mut lists = std::mem::take(&mut self.verlet.lists);
-            lists.resize_with(n, Vec::new);
-            for l in &mut lists {
-                l.clear();
-            }
             let r2max = radius * radius;
-            self.scan(&grid, particles, periodic, &mut lists, |r2, _, _| r2 < r2max);
-            let (alive, id) = (particles.alive(), particles.id());
-            self.verlet = Verlet {
-                built: true,
-                lists,
-                reference: particles.pos().to_vec(),
-                slots: alive.iter().zip(id).map(|(&a, &i)| (a, i)).collect(),
-                radius,
-                periodic: Some(*periodic),
-                builds: self.verlet.builds + 1,
-            };
-        }
-        // The pair rule applied to the candidates, in their (slot) order: exactly the lists of a
-        // search from scratch.
-        let (pos, h, alive) = (particles.pos(), particles.h(), particles.alive());
-        let wraps = periodic.any();
-        let candidates = &self.verlet.lists;
-        let lists = out.prepare(n, particles.generation());
-        lists.par_iter_mut().enumerate().for_each(|(i, list)| {
-            if !alive[i] {
-                return;
-            }
-            let (xi, hi) = (pos[i], h[i]);
-            for &j in &candidates[i] {
-                let d = xi - pos[j as usize];
-                let r2 = if wraps { periodic.min_image(d).norm_squared() } else { d.norm_squared() };
-                if within_support(r2, hi, h[j as usize], support) {
-                    list.push(j);
+            let accept = |r2, _, _| r2 < r2max;
+            let token = NEXT_TOKEN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            out.build_candidates(n, particles.generation(), token, |i, list, counting| {
+                if alive[i] {
+                    self.scan_row(&grid, particles, periodic, i, list, &accept, !counting);
                 }
-            }
+            });
+            let v = &mut self.verlet;
+            v.reference.clear();
+            v.reference.extend_from_slice(particles.pos());
+            v.slots.clear();
+            v.slots.extend((0..n).map(|i| SlotTag::of(particles, i)));
+            (v.built, v.token, v.radius, v.periodic, v.builds) = (true, token, radius, Some(*periodic), v.builds + 1);
+        }
+        // The pair rule applied to the candidates: exactly the lists of a search from scratch.
+        let (pos, h) = (particles.pos(), particles.h());
+        let wraps = periodic.any();
+        out.mark(particles.generation(), |i, j| {
+            let d = pos[i] - pos[j as usize];
+            let r2 = if wraps { periodic.min_image(d).norm_squared() } else { d.norm_squared() };
+            within_support(r2, h[i], h[j as usize], support)
         });
         // `cell_order` reads the present positions.
         self.sorted.clear();

@@ -1,7 +1,6 @@
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
-use rayon::prelude::*;
 
-use super::{check_box, for_each_index, within_support, NeighbourList, NeighbourSearch};
+use super::{check_box, for_each_index, stores_pair, within_support, NeighbourList, NeighbourSearch};
 use crate::boundary::PeriodicBox;
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
@@ -38,20 +37,20 @@ impl<const D: usize> NeighbourSearch<D> for KdTreeSearch {
     ) -> Result<()> {
         let rc = support * particles.max_h();
         check_box(periodic, rc)?;
-        let lists = out.prepare(particles.len(), particles.generation());
         self.slots.clear();
         self.slots.extend(particles.alive_indices());
         if self.slots.is_empty() {
+            out.build(particles.len(), particles.generation(), |_, _| {});
             return Ok(());
         }
         let pos = particles.pos();
         let points: Vec<[f64; D]> = self.slots.iter().map(|&i| std::array::from_fn(|k| pos[i][k])).collect();
         let tree: ImmutableKdTree<f64, D> = ImmutableKdTree::new_from_slice(&points)
             .map_err(|e| SphError::param("kd-tree", points.len() as f64, format!("{e:?}")))?;
-        let (h, alive) = (particles.h(), particles.alive());
+        let (h, alive, status) = (particles.h(), particles.alive(), particles.status());
         let slots = &self.slots;
         let r2 = rc * rc;
-        lists.par_iter_mut().enumerate().for_each(|(i, list)| {
+        out.build(particles.len(), particles.generation(), |i, list| {
             if !alive[i] {
                 return;
             }
@@ -74,7 +73,7 @@ impl<const D: usize> NeighbourSearch<D> for KdTreeSearch {
                 let q: [f64; D] = std::array::from_fn(|k| pos[i][k] + shifts[k].0[idx[k]]);
                 for hit in tree.query(&q).within::<SquaredEuclidean<f64>>(r2).unsorted().execute() {
                     let j = slots[hit.item as usize];
-                    if j != i {
+                    if j != i && stores_pair(status[i], status[j]) {
                         let d2 = periodic.min_image(pos[i] - pos[j]).norm_squared();
                         if within_support(d2, h[i], h[j], support) {
                             list.push(j as u32);

@@ -2,143 +2,46 @@
 //! and brute force for reference.
 //!
 //! **Pair rule.** Particles `i ≠ j` are neighbours when their (minimum-image) distance is below
-//! `support · max(h_i, h_j)`. Taking the larger smoothing length makes the relation symmetric and
-//! guarantees that the list contains every pair the solver can see, since the solver evaluates a
-//! pair with the mean `h̄ = (h_i + h_j)/2 ≤ max(h_i, h_j)`. Boundaries that judge contact with one
-//! particle's own h (a killer's small h, a mother's tuned h) filter the list further.
+//! `support · max(h_i, h_j)` and they are not both fixed boundary particles ([`stores_pair`]).
+//! Taking the larger smoothing length makes the relation symmetric and guarantees that the list
+//! contains every pair the solver can see, since the solver evaluates a pair with the mean
+//! `h̄ = (h_i + h_j)/2 ≤ max(h_i, h_j)`. Boundaries that judge contact with one particle's own h
+//! (a killer's small h, a mother's tuned h) filter the list further.
+//!
+//! The lists live in one flat table ([`NeighbourList`]: offsets and indices), rebuilt by every
+//! search.
 
 mod brute_force;
 mod cell_list;
 mod kd_tree;
+mod table;
 
 pub use brute_force::BruteForce;
 pub use cell_list::CellList;
 pub use kd_tree::KdTreeSearch;
-
-use rayon::prelude::*;
+pub use table::{NeighbourList, Neighbours};
 
 use crate::boundary::PeriodicBox;
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
+use crate::status::LifeStatus;
 
-/// Neighbour lists, one contiguous list per slot (empty for dead slots), each sorted by slot.
-#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct NeighbourList {
-    lists: Vec<Vec<u32>>,
-    generation: u64,
+/// Whether a particle of status `s` is a fixed boundary particle (a wall, a mother or a killer):
+/// no step pass computes one of these from another, so pairs of two of them are neither searched
+/// nor stored ([`stores_pair`]).
+#[inline]
+pub const fn is_fixed_boundary(s: LifeStatus) -> bool {
+    matches!(s, LifeStatus::Wall | LifeStatus::Mother | LifeStatus::Killer)
 }
 
-impl NeighbourList {
-    /// An empty set of lists.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// Neighbours of slot `i` (excluding `i` itself), in increasing slot order.
-    #[inline]
-    pub fn of(&self, i: usize) -> &[u32] {
-        self.lists.get(i).map(|l| l.as_slice()).unwrap_or(&[])
-    }
-
-    /// Number of slots covered.
-    pub fn len(&self) -> usize {
-        self.lists.len()
-    }
-
-    /// Whether no slot is covered.
-    pub fn is_empty(&self) -> bool {
-        self.lists.is_empty()
-    }
-
-    /// Total number of (directed) pairs.
-    pub fn total_pairs(&self) -> usize {
-        self.lists.iter().map(|l| l.len()).sum()
-    }
-
-    /// The [`Particles::generation`] the lists were built for.
-    pub fn generation(&self) -> u64 {
-        self.generation
-    }
-
-    /// Mutable access for search implementations: resizes to `n` slots, clearing every list but
-    /// keeping their capacity (no allocation per step once warm).
-    pub fn prepare(&mut self, n: usize, generation: u64) -> &mut [Vec<u32>] {
-        self.lists.resize_with(n, Vec::new);
-        for l in &mut self.lists {
-            l.clear();
-        }
-        self.generation = generation;
-        &mut self.lists
-    }
-
-    /// Brings the lists up to date after the slots in `changed` were deleted or spawned (a slot
-    /// may be both: deleted and reused) while no other particle moved, giving exactly the lists
-    /// a full search would. `was_alive[i]` tells whether slot `i` held a live particle when the
-    /// lists were built (slots past its end did not exist). Each spawned particle is tested
-    /// against every live slot, so this pays only for a few changes among many particles.
-    pub(crate) fn update<const D: usize>(
-        &mut self,
-        particles: &Particles<D>,
-        support: f64,
-        periodic: &PeriodicBox<D>,
-        changed: &[usize],
-        was_alive: &[bool],
-    ) {
-        let n = particles.len();
-        self.lists.resize_with(n, Vec::new);
-        let (pos, h, alive) = (particles.pos(), particles.h(), particles.alive());
-        replace_slots(
-            &mut self.lists,
-            changed,
-            |r| was_alive.get(r).copied().unwrap_or(false),
-            alive,
-            |a, j| within_support(periodic.min_image(pos[a] - pos[j]).norm_squared(), h[a], h[j], support),
-        );
-        self.generation = particles.generation();
-    }
-}
-
-/// Brings the lists of a symmetric pair relation up to date after the slots in `changed`
-/// (ascending) were deleted or spawned (a slot may be both: deleted and reused): each slot that
-/// held a particle (`was_alive`) leaves the lists its own list names, and each live one gets the
-/// live slots `j` with `pair(a, j)`, tested against every slot, and joins their lists.
-pub(crate) fn replace_slots(
-    lists: &mut [Vec<u32>],
-    changed: &[usize],
-    was_alive: impl Fn(usize) -> bool,
-    alive: &[bool],
-    pair: impl Fn(usize, usize) -> bool + Sync,
-) {
-    for &r in changed {
-        if !was_alive(r) {
-            continue;
-        }
-        let old = std::mem::take(&mut lists[r]);
-        for &j in &old {
-            let list = &mut lists[j as usize];
-            if let Ok(k) = list.binary_search(&(r as u32)) {
-                list.remove(k);
-            }
-        }
-    }
-    let spawned: Vec<usize> = changed.iter().copied().filter(|&a| alive[a]).collect();
-    let n = lists.len();
-    let found: Vec<Vec<u32>> = spawned
-        .par_iter()
-        .map(|&a| (0..n).filter(|&j| j != a && alive[j] && pair(a, j)).map(|j| j as u32).collect())
-        .collect();
-    for (&a, list) in spawned.iter().zip(found) {
-        for &j in &list {
-            // A spawned neighbour's own list is complete already.
-            if spawned.binary_search(&(j as usize)).is_err() {
-                let other = &mut lists[j as usize];
-                if let Err(k) = other.binary_search(&(a as u32)) {
-                    other.insert(k, a as u32);
-                }
-            }
-        }
-        lists[a] = list;
-    }
+/// Whether the neighbour table keeps the pair of particles with statuses `a` and `b`: every pair
+/// but those of two fixed boundary particles. A wall dummy reads only fluid (its pressure and
+/// velocity are extrapolated from the fluid), a mother or a killer only the new-borns or dying
+/// particles it touches; the rest of the wall lattice around it would be most of the table (in a
+/// vessel the wall dummies outnumber the blood) and no term would read it.
+#[inline]
+pub const fn stores_pair(a: LifeStatus, b: LifeStatus) -> bool {
+    !(is_fixed_boundary(a) && is_fixed_boundary(b))
 }
 
 /// A neighbour search strategy.

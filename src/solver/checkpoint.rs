@@ -243,7 +243,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         state.particles.check_layout(self.materials.len()).map_err(|r| error(path, r))?;
         if state.neighbours.len() != n
             || state.neighbours.generation() != state.particles.generation()
-            || (0..n).any(|i| state.neighbours.of(i).iter().any(|&j| j as usize >= n))
+            || (0..n).any(|i| state.neighbours.of(i).any(|j| j as usize >= n))
         {
             return Err(error(path, "neighbour lists do not fit the particles"));
         }

@@ -49,31 +49,23 @@ use crate::material::Material;
 use crate::neighbour::{CellList, NeighbourList, NeighbourSearch};
 use crate::particles::Particles;
 use crate::status::LifeStatus;
+use crate::terms::{MatInfo, PairForce};
 
 /// Wall-clock time spent, for throughput reports.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Timings {
     /// Time in neighbour searches (including re-searches after spawns and sorting).
     pub search: Duration,
+    /// Time in the pass of continuity, density diffusion and material state rates.
+    pub rates: Duration,
+    /// Time in the pass of pressure, wall values, stresses and accelerations.
+    pub forces: Duration,
     /// Time in [`Simulation::step`] altogether.
     pub total: Duration,
     /// Steps taken (since the simulation was built or restored from a checkpoint).
     pub steps: u64,
     /// Sum over steps of the number of integrated (adult and new-born) particles.
     pub particle_steps: u64,
-}
-
-/// Material constants copied out of the trait objects once, so the pair loop makes no virtual call.
-#[derive(Debug, Clone, Copy)]
-struct MatInfo {
-    rho0: f64,
-    c0: f64,
-    /// Signal speed for the time step.
-    c_max: f64,
-    mu: f64,
-    nu: f64,
-    needs_grad: bool,
-    has_state: bool,
 }
 
 /// A running SPH simulation in `D` dimensions with kernel `K`.
@@ -83,6 +75,8 @@ pub struct Simulation<const D: usize, K: Kernel<D>> {
     materials: Vec<Box<dyn Material<D>>>,
     mat: Vec<MatInfo>,
     boundaries: Vec<Box<dyn Boundary<D>>>,
+    /// The user's pair forces, after the built-in terms.
+    pair_forces: Vec<Box<dyn PairForce<D>>>,
     search: Box<dyn NeighbourSearch<D>>,
     neighbours: NeighbourList,
     params: SolverParams<D>,
@@ -99,8 +93,10 @@ pub struct Simulation<const D: usize, K: Kernel<D>> {
     shift_drho: Vec<f64>,
     /// Velocity a solid particle shows its fluid neighbours: mirrored for no-slip, as a wall's.
     solid_seen: Vec<Vector<D>>,
-    /// Extra stress used in the momentum equation.
+    /// Extra stress over ρ², as the momentum equation takes it (empty where no material has one).
     tau: Vec<Tensor<D>>,
+    /// `p/ρ²` of each particle at the last force evaluation.
+    prs: Vec<f64>,
     /// Wall pressure and density before they are applied.
     wall_scratch: Vec<(f64, f64)>,
     /// Artificial stress `R_i` of solid particles (zero elsewhere).
@@ -120,6 +116,7 @@ pub struct SimulationBuilder<const D: usize, K: Kernel<D>> {
     kernel: K,
     materials: Vec<Box<dyn Material<D>>>,
     boundaries: Vec<Box<dyn Boundary<D>>>,
+    pair_forces: Vec<Box<dyn PairForce<D>>>,
     search: Option<Box<dyn NeighbourSearch<D>>>,
     params: SolverParams<D>,
 }
@@ -133,6 +130,7 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
             kernel,
             materials: Vec::new(),
             boundaries: Vec::new(),
+            pair_forces: Vec::new(),
             search: None,
             params: SolverParams::default(),
         }
@@ -156,6 +154,13 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
         self
     }
 
+    /// Adds a pair force of the user's own to the momentum equation (see [`PairForce`]);
+    /// several are summed in the order added.
+    pub fn pair_force(mut self, t: impl PairForce<D> + 'static) -> Self {
+        self.pair_forces.push(Box::new(t));
+        self
+    }
+
     /// Chooses the neighbour search.
     pub fn search(mut self, s: impl NeighbourSearch<D> + 'static) -> Self {
         self.search = Some(Box::new(s));
@@ -170,7 +175,7 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
 
     /// Validates the set-up and computes the initial rates and time step.
     pub fn build(self) -> Result<Simulation<D, K>> {
-        let SimulationBuilder { mut particles, kernel, materials, boundaries, search, params } = self;
+        let SimulationBuilder { mut particles, kernel, materials, boundaries, pair_forces, search, params } = self;
         params.validate()?;
         check_positive("kernel support", kernel.support())?;
         if particles.n_alive() == 0 {
@@ -242,6 +247,7 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
             materials,
             mat,
             boundaries,
+            pair_forces,
             search: search.unwrap_or_else(|| Box::new(CellList::<D>::new())),
             neighbours: NeighbourList::new(),
             params,
@@ -255,6 +261,7 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
             shift_drho: Vec::new(),
             solid_seen: Vec::new(),
             tau: Vec::new(),
+            prs: Vec::new(),
             wall_scratch: Vec::new(),
             art_stress: Vec::new(),
             bmat: Vec::new(),
@@ -374,7 +381,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     return 0.0;
                 }
                 let mut e = 0.0;
-                for &j in self.neighbours.of(i) {
+                for j in self.neighbours.of(i) {
                     let j = j as usize;
                     let mj = &self.mat[material[j]];
                     if j == i || !mj.has_state || status[j].is_marker() {
@@ -384,7 +391,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     let r0 = self.periodic.min_image(x0[i] - x0[j]);
                     let hb = 0.5 * (h[i] + h[j]);
                     let (fi, fj) = (&self.defgrad[i], &self.defgrad[j]);
-                    if let Some((c, s, _)) = rates::hourglass_pair(
+                    if let Some((c, s, _)) = crate::terms::hourglass::spring(
                         &self.kernel,
                         support,
                         hg,
@@ -426,26 +433,6 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let t0 = Instant::now();
         let support = self.kernel.support();
         self.search.search(&self.particles, support, &self.periodic, &mut self.neighbours)?;
-        self.timings.search += t0.elapsed();
-        Ok(())
-    }
-
-    /// Neighbour lists after the hooks spawned or deleted particles: updated for the changed
-    /// slots when they are few (an inlet's copies, an outlet's deaths: a handful per step among
-    /// thousands), searched afresh otherwise. Either way the lists are those of a full search.
-    fn refresh_neighbours(&mut self, before: &[(bool, u64)]) -> Result<()> {
-        let p = &self.particles;
-        let changed: Vec<usize> = (0..p.len())
-            .filter(|&i| before.get(i).is_none_or(|&(a, id)| a != p.alive()[i] || (a && id != p.id()[i])))
-            .collect();
-        // Each spawned particle is tested against every slot: past a few dozen a search is cheaper.
-        if changed.len() > 32 {
-            return self.search_neighbours();
-        }
-        let t0 = Instant::now();
-        let was_alive: Vec<bool> = before.iter().map(|b| b.0).collect();
-        let support = self.kernel.support();
-        self.neighbours.update(&self.particles, support, &self.periodic, &changed, &was_alive);
         self.timings.search += t0.elapsed();
         Ok(())
     }
@@ -521,7 +508,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         self.prescribe();
         // Density and material state advance like positions, with the rates of the half-step
         // velocity at the midpoint configuration: Störmer–Verlet for the acoustic (ρ, v) pair.
+        let t1 = Instant::now();
         self.midpoint_rates(dt);
+        self.timings.rates += t1.elapsed();
         self.drift(dt);
         // Before the boundaries copy or classify a broken particle (a lifecycle copy of a NaN
         // density would be refused as bad input).
@@ -538,13 +527,12 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 self.search_neighbours()?;
             }
         }
-        let snapshot: Vec<(bool, u64)> = {
-            let p = &self.particles;
-            p.alive().iter().zip(p.id()).map(|(&a, &id)| (a, id)).collect()
-        };
         self.run_hooks(true)?;
+        // The hooks spawned or deleted particles (an inlet's copies, an outlet's deaths: a
+        // handful per step). The cell list's candidate lists take the few changed slots in and
+        // the search only filters them again.
         if self.neighbours.generation() != self.particles.generation() {
-            self.refresh_neighbours(&snapshot)?;
+            self.search_neighbours()?;
         }
         if let Some(shift) = self.params.particle_shifting {
             self.shift_particles(shift, dt);
@@ -555,7 +543,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         if self.params.summation_density {
             self.summation_density(dt);
         }
+        let t1 = Instant::now();
         self.forces();
+        self.timings.forces += t1.elapsed();
         self.kick(0.5 * dt);
         self.prescribe();
         self.step += 1;
@@ -626,7 +616,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             }
             let w0 = kernel.w(0.0, h[i]);
             let (mut num, mut den) = (mass[i] * w0, mass[i] / rho[i] * w0);
-            for &j in nl.of(i) {
+            for j in nl.of(i) {
                 let j = j as usize;
                 if status[j].is_marker() || mat[material[j]].has_state {
                     continue;
@@ -673,7 +663,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             // A gather sum with the particle's own h. Wall particles count: their lattice
             // continues the fluid's, so a support cut by a wall is still complete.
             let mut sum = mass[i] * kernel.w(0.0, h[i]);
-            for &j in nl.of(i) {
+            for j in nl.of(i) {
                 let j = j as usize;
                 if !matches!(status[j], LifeStatus::Adult | LifeStatus::Wall) || mat[material[j]].has_state {
                     return;
@@ -717,7 +707,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             let mut grad_c = Vector::<D>::zeros();
             let (mut l, mut mm) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
             let mut interior = true;
-            for &j in nl.of(i) {
+            for j in nl.of(i) {
                 let j = j as usize;
                 if status[j].is_marker() {
                     continue;
@@ -775,7 +765,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             // prescribed velocity; solids), the kernel sum is not what the density integrates,
             // and a particle beside the laminar step's outlet was driven to ρ/ρ0 = 0.49 (t = 3.3
             // h/U): the summation density's rule, interior adults only.
-            let interior = nl.of(i).iter().all(|&j| {
+            let interior = nl.of(i).all(|j| {
                 let j = j as usize;
                 status[j].is_marker()
                     || (matches!(status[j], LifeStatus::Adult | LifeStatus::Wall) && material[j] == mi)
@@ -783,7 +773,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             if status[i] != LifeStatus::Adult || !interior || summation {
                 return;
             }
-            for &j in nl.of(i) {
+            for j in nl.of(i) {
                 let j = j as usize;
                 // Against a wall, the continuity equation's mirror image of i moves as i does,
                 // the other way (`WallContinuity::Mirrored`): the shift changes the pair's

@@ -1,17 +1,12 @@
 use serde::{Deserialize, Serialize};
 
+pub use crate::terms::{
+    ArtificialStress, ArtificialViscosity, HourglassControl, RepulsionStrength, WallContinuity, WallRepulsion,
+    WallViscosity,
+};
+
 use crate::dim::Vector;
 use crate::error::{check_non_negative, check_positive, Result, SphError};
-
-/// Monaghan (1992) artificial viscosity `Π_ij = (−α c̄ μ_ij + β μ_ij²)/ρ̄` for approaching pairs,
-/// with `μ_ij = h̄ v_ij·r_ij / (r² + 0.01 h̄²)`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ArtificialViscosity {
-    /// Linear coefficient α (shear and bulk dissipation, ~0.01–0.1 for water).
-    pub alpha: f64,
-    /// Quadratic coefficient β (against interpenetration in shocks; 0 for slow flows).
-    pub beta: f64,
-}
 
 /// Fickian particle shifting (Lind et al. 2012, with the anti-clumping term of Skillen et al.
 /// 2013): after each drift, fluid adults (materials without a state; solids keep their place)
@@ -51,143 +46,6 @@ impl Default for ParticleShifting {
     fn default() -> Self {
         Self { a: 4.0, r: 0.2, n: 4, max_shift: 0.05, correct_velocity: false }
     }
-}
-
-/// No-slip of the viscous term at rigid walls (wall dummy particles): which velocity a wall
-/// particle shows a fluid particle `i`.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum WallViscosity {
-    /// Adami, Hu & Adams (2012): every fluid neighbour sees the wall particle's velocity
-    /// `2 v_w − ṽ`, the mirror of the kernel average `ṽ` of the fluid around it.
-    #[default]
-    Extrapolated,
-    /// Each fluid particle sees the wall particle as its own mirror image, moving at
-    /// `2 v_w − v_i`, so that the pair's relative velocity is `2 (v_i − v_w)` (the wall form
-    /// of SPHinXsys). Beside a convex corner the extrapolated average mixes fluid from both
-    /// sides of the corner (at the laminar step's edge, the jet above with the slow eddy
-    /// below); this form sees only the particle's own velocity. Plane Poiseuille flow,
-    /// 20 across, steady: 0.42 % of v0 against 0.99 % extrapolated.
-    PerPair,
-}
-
-/// The wall velocity that the continuity equation sets against a fluid particle beside a rigid
-/// wall (wall dummy particles).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum WallContinuity {
-    /// The wall particle's own velocity (zero for a fixed wall), as in Adami, Hu & Adams (2012):
-    /// the density follows the kernel sum over fluid and wall particles.
-    #[default]
-    WallVelocity,
-    /// Each fluid particle sees the wall particle as its own mirror image, moving at
-    /// `2 v_w − v_i`, so that the pair's relative velocity in `dρ_i/dt = Σ_j m_j v_ij·∇_i W_ij`
-    /// is `2 (v_i − v_w)` (the wall continuity of SPHinXsys). A fluid particle moving into the wall is
-    /// then compressed, and its pressure pushes it back, at first order in its approach: with the
-    /// wall's own velocity the wall particles cancel the fluid neighbours it leaves behind, a
-    /// particle slides into the wall lattice with no density change, and once its pressure falls
-    /// below its neighbours' they push it through (beside the corners of lifecycle inlets, 19
-    /// fluid particles past the wall surface of a T-junction, the deepest 3.7 spacings out, in
-    /// `tests/wall_tightness.rs`; none with this form, nor within 0.13 spacings of the surface
-    /// away from the open ends; mirroring only the velocity's normal part left 10, up to 0.81
-    /// spacings past it). Not the default yet: the density no
-    /// longer follows the kernel sum over the particles, and with it as the default three tests
-    /// failed: the pre-filled 3D pipe of `tests/lifecycle_dims.rs` (4 particles per radius,
-    /// wall repulsion on) varied its fluid count by more than a row of births over t = 4–12
-    /// (852..908); a disordered periodic channel's velocity noise rose from 0.0038 U to 0.0061 U
-    /// (`tests/summation_relaxation.rs`, bound 0.006); a closed cavity with shifting lost 0.6 %
-    /// of its mean density in 5 L/U (`tests/shifting_mass.rs`, bound 0.5 %), and gained 0.9 %
-    /// once the shift's density change counted the mirror image's move too (as it does now).
-    Mirrored,
-}
-
-/// Repulsive wall force of Lennard-Jones type (Monaghan 1994) between fluid and wall particles:
-/// `f/m = D [(r0/r)^12 − (r0/r)^4] r_ij / r²` for `r < r0`, with `r0 = cutoff · Δx_w` and
-/// `Δx_w = (m_w/ρ_w)^{1/D}` the wall particle spacing. It keeps fluid out of walls where the
-/// pressure extrapolation alone lets particles creep in (inlet corners, elastic walls); zero for
-/// particles at least one spacing from every wall particle, so a fluid at rest on a wall lattice
-/// does not feel it.
-///
-/// On by default ([`WallRepulsion::default`]: `D = 0.01 c0²`, `r0` one wall spacing). Without
-/// it, and with the wall's own velocity in the continuity equation, a particle that slides into
-/// the wall lattice keeps its density, and once its pressure is below its neighbours' they push
-/// it through: in `tests/wall_tightness.rs` (lifecycle channels started empty) 19 fluid
-/// particles got more than a quarter spacing past the wall surface of a T-junction, beside the
-/// corners of its slower inlet, the deepest 3.7 spacings out, and 2 in each of the other three
-/// vessels; with the default none does in any of them.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct WallRepulsion {
-    /// Strength D.
-    pub strength: RepulsionStrength,
-    /// Range r0 in units of the wall particle spacing (1.0).
-    pub cutoff: f64,
-}
-
-impl Default for WallRepulsion {
-    /// `D = 0.01 c0²` of the fluid's material, `r0` one wall spacing: Monaghan's "of the order of
-    /// the largest v²" for a fluid whose sound speed is ten times its fastest flow, the usual
-    /// weakly compressible choice, without the solver knowing the flow.
-    fn default() -> Self {
-        Self { strength: RepulsionStrength::SoundSpeedSquared(0.01), cutoff: 1.0 }
-    }
-}
-
-impl WallRepulsion {
-    /// `D` for a pair whose fluid side has sound speed `c0`.
-    #[inline]
-    pub fn strength_for(&self, c0: f64) -> f64 {
-        match self.strength {
-            RepulsionStrength::Absolute(d) => d,
-            RepulsionStrength::SoundSpeedSquared(k) => k * c0 * c0,
-        }
-    }
-}
-
-/// The strength `D` of a [`WallRepulsion`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum RepulsionStrength {
-    /// `D` in units of velocity squared (Monaghan: of the order of the largest v²).
-    Absolute(f64),
-    /// `D = k c0²`, with `c0` the sound speed of the fluid's material for a fluid–wall or a
-    /// fluid–solid pair (the same on both sides, so that the pair force is equal and opposite),
-    /// and of the solid's for a solid particle against a rigid wall particle.
-    SoundSpeedSquared(f64),
-}
-
-/// Artificial stress against the tensile instability (Monaghan 2000; Gray, Monaghan & Swift
-/// 2001): each solid particle gets `R_i = Σ_a −ε σ_a/ρ_i² e_a ⊗ e_a` over the tensile principal
-/// stresses `σ_a > 0` of `σ = −pI + S`, and the momentum equation gains
-/// `Σ_j m_j f_ij^n (R_i + R_j)·∇_i W_ij` with `f_ij = W(r_ij)/W(Δp)`, `Δp` the particle spacing.
-/// A short-range repulsion that acts only between particles under tension, where the SPH
-/// stress force pulls them together and clumps them.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ArtificialStress {
-    /// Strength ε (Gray et al.: 0.3).
-    pub epsilon: f64,
-    /// Exponent n of `f_ij` (4).
-    pub n: i32,
-}
-
-impl Default for ArtificialStress {
-    fn default() -> Self {
-        Self { epsilon: 0.3, n: 4 }
-    }
-}
-
-/// Hourglass control for solids (Ganzenmüller 2015), against the zero-energy modes of the SPH
-/// strain: a particle pattern that alternates from one neighbour to the next (a zigzag) has no
-/// SPH velocity gradient, so nothing resists it, and near a free surface a smooth bending mode
-/// leaks into such patterns and comes out too soft. Each solid particle `i` predicts where its
-/// solid neighbour `j` should be from its deformation gradient `F_i` (measured on the reference,
-/// initial configuration `X`): the error along the pair, `δ_ij = (F_i X_ij − x_ij)·x̂_ij` with
-/// `X_ij = X_j − X_i`, `x_ij = x_j − x_i`, drives a spring-like pair force
-/// `m_i a_i = −α/2 · M̄ V0_i V0_j W(|X_ij|) / |X_ij|² · (δ_ij + δ_ji) x̂_ij`, with `M̄` the mean
-/// P-wave modulus `ρ0 c²` of the pair (`c` the material's signal speed) and `V0 = m/ρ0`. The
-/// force is equal and opposite (momentum is conserved) and vanishes for any affine motion.
-/// Reference separations are evaluated for the pairs of the current neighbour list, so a solid's
-/// neighbourhood is assumed not to change, as in small-strain elasticity.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct HourglassControl {
-    /// Strength α (Ganzenmüller: of order 1–10).
-    pub alpha: f64,
 }
 
 /// Parameters of the WCSPH solver.
@@ -325,17 +183,13 @@ impl<const D: usize> SolverParams<D> {
             return Err(SphError::param("max_dt", self.max_dt, "must be > 0 (may be infinite)"));
         }
         if let Some(av) = self.artificial_viscosity {
-            check_non_negative("artificial_viscosity.alpha", av.alpha)?;
-            check_non_negative("artificial_viscosity.beta", av.beta)?;
+            av.validate()?;
         }
         if let Some(s) = self.artificial_stress {
-            check_non_negative("artificial_stress.epsilon", s.epsilon)?;
-            if s.n < 1 {
-                return Err(SphError::param("artificial_stress.n", s.n as f64, "must be at least 1"));
-            }
+            s.validate()?;
         }
         if let Some(hg) = self.hourglass_control {
-            check_non_negative("hourglass_control.alpha", hg.alpha)?;
+            hg.validate()?;
         }
         if let Some(d) = self.density_diffusion {
             check_non_negative("density_diffusion", d)?;
@@ -347,9 +201,7 @@ impl<const D: usize> SolverParams<D> {
         }
         check_non_negative("summation_relaxation", self.summation_relaxation)?;
         if let Some(w) = self.wall_repulsion {
-            let (RepulsionStrength::Absolute(d) | RepulsionStrength::SoundSpeedSquared(d)) = w.strength;
-            check_non_negative("wall_repulsion.strength", d)?;
-            check_positive("wall_repulsion.cutoff", w.cutoff)?;
+            w.validate()?;
         }
         let (lo, hi) = self.density_band;
         check_positive("density_band.0", lo)?;

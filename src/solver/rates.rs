@@ -1,192 +1,20 @@
-//! The two SPH passes of a step: midpoint rates (continuity, δ-SPH, material state) and forces
-//! (equation of state, wall extrapolation, stress, momentum).
+//! The two pair passes of a step, as orchestration of the terms in [`crate::terms`]: the midpoint
+//! rates (continuity, δ-SPH, material state) and the forces (equation of state, wall values,
+//! stresses, accelerations). Each particle visits its neighbours once per sum, in slot order, and
+//! the pair's geometry is computed once for all the terms of that sum.
 
 use rayon::prelude::*;
 
-use super::{MatInfo, Simulation, WallContinuity, WallViscosity};
-use crate::boundary::PeriodicBox;
-use crate::dim::{symmetric_eigen, Tensor, Vector};
+use super::{Simulation, WallContinuity, WallViscosity};
+use crate::dim::{Tensor, Vector};
 use crate::kernel::Kernel;
-use crate::neighbour::NeighbourList;
 use crate::status::LifeStatus;
-
-/// SPH velocity gradient `L = ∇v = Σ_j V_j (v_j − v_i) ⊗ ∇_i W_ij` (Eqs. 7–8, 11 of the reference
-/// paper), with separations shifted by `offset · (v_i − v_j)` (the midpoint configuration), and
-/// optionally corrected by the inverse first moment of the kernel.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn velocity_gradient<const D: usize, K: Kernel<D>>(
-    i: usize,
-    kernel: &K,
-    nl: &NeighbourList,
-    pb: &PeriodicBox<D>,
-    pos: &[Vector<D>],
-    vel: &[Vector<D>],
-    seen: &[Vector<D>],
-    rho: &[f64],
-    mass: &[f64],
-    h: &[f64],
-    status: &[LifeStatus],
-    offset: f64,
-    correct: bool,
-    solid: Option<SolidOnly<'_>>,
-) -> Tensor<D> {
-    let mut l = Tensor::<D>::zeros();
-    let mut m = Tensor::<D>::zeros();
-    for &j in nl.of(i) {
-        let j = j as usize;
-        if status[j].is_marker() || solid.is_some_and(|s| !s.is_solid(j)) {
-            continue;
-        }
-        let r = pb.min_image(pos[i] - pos[j] + (vel[i] - vel[j]) * offset);
-        let gw = kernel.grad_w(&r, r.norm(), 0.5 * (h[i] + h[j]));
-        let v = mass[j] / rho[j];
-        l += (seen[j] - seen[i]) * gw.transpose() * v;
-        if correct {
-            m -= r * gw.transpose() * v;
-        }
-    }
-    if correct {
-        if let Some(inv) = m.try_inverse() {
-            return l * inv;
-        }
-    }
-    l
-}
-
-/// Restricts a solid particle's kinematics to its solid neighbours: the strain of a wall is made
-/// by the wall, whatever the fluid beside it does (the fluid may slip past and carries no shear
-/// stress of its own).
-#[derive(Clone, Copy)]
-struct SolidOnly<'a> {
-    mat: &'a [MatInfo],
-    material: &'a [usize],
-}
-
-impl SolidOnly<'_> {
-    #[inline]
-    fn is_solid(&self, j: usize) -> bool {
-        self.mat[self.material[j]].has_state
-    }
-}
-
-/// Kernel-gradient correction `B_i = M_i⁻ᵀ` with `M_i = −Σ_j V_j (x_i − x_j) ⊗ ∇_i W_ij`, so that
-/// `Σ_j V_j (f_j − f_i) B_i ∇_i W_ij` is exact for linear `f`; the identity where `M_i` is
-/// singular (a lone particle).
-#[allow(clippy::too_many_arguments)]
-fn correction_matrix<const D: usize, K: Kernel<D>>(
-    i: usize,
-    kernel: &K,
-    nl: &NeighbourList,
-    pb: &PeriodicBox<D>,
-    pos: &[Vector<D>],
-    rho: &[f64],
-    mass: &[f64],
-    h: &[f64],
-    status: &[LifeStatus],
-    solid: SolidOnly<'_>,
-) -> Tensor<D> {
-    let mut m = Tensor::<D>::zeros();
-    for &j in nl.of(i) {
-        let j = j as usize;
-        if status[j].is_marker() || !solid.is_solid(j) {
-            continue;
-        }
-        let r = pb.min_image(pos[i] - pos[j]);
-        let gw = kernel.grad_w(&r, r.norm(), 0.5 * (h[i] + h[j]));
-        m -= r * gw.transpose() * (mass[j] / rho[j]);
-    }
-    m.try_inverse().map_or_else(Tensor::identity, |inv| inv.transpose())
-}
-
-/// Deformation gradient `F_i = Σ_j V0_j (x_j − x_i) ⊗ ∇W(X_i − X_j) · M0_i⁻¹` of a solid particle
-/// measured on the reference configuration `X` (solid neighbours only), with
-/// `M0_i = −Σ_j V0_j (X_i − X_j) ⊗ ∇W(X_i − X_j)` so that `F` is exact for affine motions.
-#[allow(clippy::too_many_arguments)]
-fn reference_deformation_gradient<const D: usize, K: Kernel<D>>(
-    i: usize,
-    kernel: &K,
-    nl: &NeighbourList,
-    pb: &PeriodicBox<D>,
-    pos: &[Vector<D>],
-    x0: &[Vector<D>],
-    mass: &[f64],
-    h: &[f64],
-    status: &[LifeStatus],
-    solid: SolidOnly<'_>,
-) -> Tensor<D> {
-    let (mut a, mut m) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
-    for &j in nl.of(i) {
-        let j = j as usize;
-        if status[j].is_marker() || !solid.is_solid(j) {
-            continue;
-        }
-        let r0 = pb.min_image(x0[i] - x0[j]);
-        let d0 = r0.norm();
-        if d0 == 0.0 {
-            continue;
-        }
-        let gw = kernel.grad_w(&r0, d0, 0.5 * (h[i] + h[j]));
-        let v0 = mass[j] / solid.mat[solid.material[j]].rho0;
-        a -= pb.min_image(pos[i] - pos[j]) * gw.transpose() * v0;
-        m -= r0 * gw.transpose() * v0;
-    }
-    m.try_inverse().map_or_else(Tensor::identity, |inv| a * inv)
-}
-
-/// Hourglass-control pair term (see [`crate::HourglassControl`]) for `r = x_i − x_j` and its
-/// reference `r0 = X_i − X_j`: the spring constant `c = α/2 · M̄ V0_i V0_j W(|r0|)/|r0|²`, the
-/// summed prediction error `s = δ_ij + δ_ji` and the unit vector `e = r/|r|`; the force on `i`
-/// is `c s e`. `None` outside the reference support or for coincident particles.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-pub(super) fn hourglass_pair<const D: usize, K: Kernel<D>>(
-    kernel: &K,
-    support: f64,
-    hg: crate::HourglassControl,
-    r: Vector<D>,
-    r0: Vector<D>,
-    hb: f64,
-    mats: [&MatInfo; 2],
-    masses: [f64; 2],
-    fi: &Tensor<D>,
-    fj: &Tensor<D>,
-) -> Option<(f64, f64, Vector<D>)> {
-    let (d, d0) = (r.norm(), r0.norm());
-    if d == 0.0 || d0 == 0.0 || d0 >= support * hb {
-        return None;
-    }
-    let e = r / d;
-    // With r = −x_ij and r0 = −X_ij: (F_i + F_j) X_ij − 2 x_ij = −((F_i + F_j) r0 − 2 r).
-    let s = ((fi + fj) * r0 - r * 2.0).dot(&e);
-    let [a, b] = mats;
-    let modulus = 0.5 * (a.rho0 * a.c_max * a.c_max + b.rho0 * b.c_max * b.c_max);
-    let volumes = masses[0] / a.rho0 * masses[1] / b.rho0;
-    Some((0.5 * hg.alpha * modulus * volumes * kernel.w(d0, hb) / (d0 * d0), s, e))
-}
-
-/// Geometry of one interacting pair: separation `r = x_i − x_j` (minimum image), `r²`, `|r|`,
-/// the mean smoothing length and `∇_i W_ij`; `None` outside the kernel support or for coincident
-/// particles.
-struct Pair<const D: usize> {
-    r: Vector<D>,
-    r2: f64,
-    d: f64,
-    hb: f64,
-    gw: Vector<D>,
-}
-
-#[inline]
-fn pair<const D: usize, K: Kernel<D>>(kernel: &K, support: f64, r: Vector<D>, hi: f64, hj: f64) -> Option<Pair<D>> {
-    let r2 = r.norm_squared();
-    let hb = 0.5 * (hi + hj);
-    let rc = support * hb;
-    if r2 >= rc * rc || r2 == 0.0 {
-        return None;
-    }
-    let d = r2.sqrt();
-    Some(Pair { r, r2, d, hb, gw: r * (kernel.dw_dr(d, hb) / d) })
-}
+use crate::terms::adami_wall::FluidSums;
+use crate::terms::velocity_gradient::{correction_matrix, velocity_gradient, SolidOnly};
+use crate::terms::{
+    continuity, delta_sph, fluid_solid, hourglass, morris_viscosity, pressure, MatInfo, PairContext, PairGeometry,
+    WallRepulsion,
+};
 
 impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
     /// Density rate (continuity + δ-SPH) and material-state rate from the half-step velocities at
@@ -228,33 +56,25 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             let mi = &mat[material[i]];
             let ri = rho[i];
             let mut drho = 0.0;
-            for &j in nl.of(i) {
+            for j in nl.of(i) {
                 let j = j as usize;
                 if status[j].is_marker() || (mi.has_state && !mat[material[j]].has_state) {
                     continue;
                 }
-                let Some(Pair { r, r2, hb, gw, .. }) =
-                    pair(kernel, support, pb.min_image(pos[i] - pos[j] + (vel[i] - vel[j]) * offset), h[i], h[j])
-                else {
+                let r = pb.min_image(pos[i] - pos[j] + (vel[i] - vel[j]) * offset);
+                let Some(g) = PairGeometry::new(kernel, support, r, h[i], h[j]) else {
                     continue;
                 };
-                let (mj, rj) = (mass[j], rho[j]);
-                // Continuity with the neighbour's true velocity, or against a rigid wall the
-                // mirror of the fluid's own (`WallContinuity`); across materials by the
-                // neighbour's volume, so that a fluid beside steel does not count the wall 7.83
-                // times over.
-                let weight = if material[j] == material[i] { mj } else { ri * mj / rj };
-                let vij = if mirrored && status[j] == LifeStatus::Wall && !mi.has_state {
+                let same = material[j] == material[i];
+                let v_ij = if mirrored && status[j] == LifeStatus::Wall && !mi.has_state {
                     (vel[i] - vel[j]) * 2.0
                 } else {
                     vel[i] - vel[j]
                 };
-                drho += weight * vij.dot(&gw);
+                drho += continuity::rate(&g, continuity::weight(same, ri, mass[j], rho[j]), v_ij);
                 if let Some(delta) = delta {
-                    // Between particles of one material only: across an interface the density
-                    // jump is physical (blood against a steel wall: 1 against 7.83), not noise.
-                    if status[j].is_fluid_like() && material[j] == material[i] {
-                        drho += delta * hb * mi.c0 * 2.0 * (rj - ri) * (-r.dot(&gw)) / (r2 + 0.01 * hb * hb) * mj / rj;
+                    if same && status[j].is_fluid_like() {
+                        drho += delta_sph::rate(&g, delta, mi.c0, ri, rho[j], mass[j]);
                     }
                 }
             }
@@ -285,16 +105,22 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let support = self.kernel.support();
         let g = self.params.body_force;
         let pb = self.periodic;
-        let av = self.params.artificial_viscosity;
-        let lj = self.params.wall_repulsion;
-        let a_s = self.params.artificial_stress;
-        let hg = self.params.hourglass_control;
-        let per_pair = self.params.wall_viscosity == WallViscosity::PerPair;
-        let correct = self.params.gradient_correction;
         let kernel = &self.kernel;
         let mat: &[MatInfo] = &self.mat;
         let materials = &self.materials;
         let nl = &self.neighbours;
+        let any_state = mat.iter().any(|m| m.has_state);
+        let any_grad = mat.iter().any(|m| m.needs_grad);
+        // Dying particles keep the extra stress they had: only a material with one gives any.
+        let any_tau = any_state || any_grad;
+        let av = self.params.artificial_viscosity;
+        let lj = self.params.wall_repulsion;
+        // The solids' terms, where there are solids.
+        let a_s = self.params.artificial_stress.filter(|_| any_state);
+        let hg = self.params.hourglass_control.filter(|_| any_state);
+        let correct = self.params.gradient_correction;
+        let per_pair = self.params.wall_viscosity == WallViscosity::PerPair;
+        let user = &self.pair_forces;
         let f = self.particles.fields();
         let (pos, vel, mass, h, status, material, alive, fixed, x0) =
             (&*f.pos, &*f.vel, f.mass, f.h, f.status, f.material, f.alive, f.fixed, f.init_pos);
@@ -318,8 +144,8 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 if !alive[i] || !status[i].is_wall_like() {
                     return;
                 }
-                let (mut sw, mut spw, mut sv) = (0.0, 0.0, Vector::<D>::zeros());
-                for &j in nl.of(i) {
+                let mut sums = FluidSums::new();
+                for j in nl.of(i) {
                     let j = j as usize;
                     // Fluid only: a solid beside the wall (an elastic wall ending on a rigid
                     // one) carries its own stress, not the fluid pressure the wall mirrors.
@@ -328,20 +154,18 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     }
                     let r = pb.min_image(pos[i] - pos[j]);
                     let w = kernel.w(r.norm(), 0.5 * (h[i] + h[j]));
-                    sw += w;
-                    spw += (pr[j] + rho[j] * g.dot(&r)) * w;
-                    sv += vel[j] * w;
+                    sums.add(w, pr[j], rho[j], vel[j], r, g);
                 }
-                *wl = if sw > 0.0 {
-                    let pw = spw / sw;
-                    // Walls mirror the fluid velocity for no-slip; mothers continue the inflow
-                    // and show the fluid their prescribed velocity as it is.
-                    if status[i] == LifeStatus::Wall {
-                        *vs = vel[i] * 2.0 - sv / sw;
+                *wl = match sums.pressure() {
+                    Some(pw) => {
+                        // Walls mirror the fluid velocity for no-slip; mothers continue the
+                        // inflow and show the fluid their prescribed velocity as it is.
+                        if status[i] == LifeStatus::Wall {
+                            *vs = sums.dummy_velocity(vel[i]);
+                        }
+                        (pw, materials[material[i]].density(pw))
                     }
-                    (pw, materials[material[i]].density(pw))
-                } else {
-                    (0.0, mat[material[i]].rho0)
+                    None => (0.0, mat[material[i]].rho0),
                 };
             });
         }
@@ -352,21 +176,23 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         });
         let (pr, rho) = (&*f.p, &*f.rho);
         let seen = &*seen;
+        // p/ρ² once per particle rather than once per pair.
+        let prs = &mut self.prs;
+        prs.resize(n, 0.0);
+        prs.par_iter_mut().enumerate().for_each(|(i, q)| *q = pr[i] / (rho[i] * rho[i]));
+        let prs = &*prs;
 
-        // A solid shows the fluid the mirror of the fluid's velocity about its own (no-slip at
-        // the interface, as a wall does). Shown its true velocity alone, the fluid slipped: in
-        // the elastic channel the row next to the wall ran at 0.40 of the centreline speed
-        // (Poiseuille: 0.17).
+        // The velocity a solid shows the fluid (`fluid_solid`).
         let solid_seen = &mut self.solid_seen;
-        solid_seen.resize(n, Vector::zeros());
-        if mat.iter().any(|m| m.has_state) {
+        if any_state {
+            solid_seen.resize(n, Vector::zeros());
             solid_seen.par_iter_mut().enumerate().for_each(|(i, vs)| {
                 *vs = vel[i];
                 if !alive[i] || !mat[material[i]].has_state || status[i].is_marker() {
                     return;
                 }
                 let (mut sw, mut sv) = (0.0, Vector::<D>::zeros());
-                for &j in nl.of(i) {
+                for j in nl.of(i) {
                     let j = j as usize;
                     if !status[j].is_fluid_like() || mat[material[j]].has_state {
                         continue;
@@ -375,18 +201,17 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     sw += w;
                     sv += vel[j] * w;
                 }
-                if sw > 0.0 {
-                    *vs = vel[i] * 2.0 - sv / sw;
-                }
+                *vs = fluid_solid::mirrored_velocity(vel[i], sv, sw);
             });
+        } else {
+            solid_seen.clear();
         }
         let solid_seen = &*solid_seen;
 
         // Extra stress S of σ = −pI + S where a material has one.
         let tau = &mut self.tau;
-        tau.resize(n, Tensor::zeros());
-        let any_grad = mat.iter().any(|m| m.needs_grad);
-        {
+        if any_tau {
+            tau.resize(n, Tensor::zeros());
             let state = &*f.stress;
             tau.par_iter_mut().enumerate().for_each(|(i, t)| {
                 *t = Tensor::zeros();
@@ -406,6 +231,8 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     velocity_gradient(i, kernel, nl, &pb, pos, vel, seen, rho, mass, h, status, 0.0, correct, solid);
                 *t = materials[material[i]].extra_stress(&l, &state[i]);
             });
+        } else {
+            tau.clear();
         }
         if any_grad {
             // Stateless materials keep their latest extra stress in the state slot, for output
@@ -417,34 +244,30 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 }
             });
         }
-        let tau = &*tau;
 
         // Artificial stress from the tensile principal stresses of solids.
         let art = &mut self.art_stress;
-        art.resize(n, Tensor::zeros());
         if let Some(a_s) = a_s {
+            art.resize(n, Tensor::zeros());
             art.par_iter_mut().enumerate().for_each(|(i, r)| {
                 *r = Tensor::zeros();
-                if !alive[i] || !mat[material[i]].has_state || status[i].is_marker() {
-                    return;
-                }
-                let sigma = tau[i] - Tensor::<D>::identity() * pr[i];
-                let (l, v) = symmetric_eigen(&sigma);
-                let ri2 = rho[i] * rho[i];
-                let d = l.map(|s| if s > 0.0 { -a_s.epsilon * s / ri2 } else { 0.0 });
-                if d.iter().any(|x| *x != 0.0) {
-                    *r = v * Tensor::<D>::from_diagonal(&d) * v.transpose();
+                if alive[i] && mat[material[i]].has_state && !status[i].is_marker() {
+                    *r = a_s.of_stress(&(tau[i] - Tensor::<D>::identity() * pr[i]), rho[i]);
                 }
             });
+        } else {
+            art.clear();
         }
         let art = &*art;
 
-        // Corrected kernel gradients for solids: the same correction as their velocity gradient,
-        // applied to each side of the pair force, keeps the force antisymmetric (momentum is
-        // conserved) and its power equal to the stress power of the corrected strain rate.
+        // The extra stress over ρ², as the momentum sum takes it.
+        tau.par_iter_mut().enumerate().for_each(|(i, t)| *t /= rho[i] * rho[i]);
+        let tau = &*tau;
+
+        // Corrected kernel gradients for solids (`pressure::corrected`).
         let bmat = &mut self.bmat;
-        bmat.resize(n, Tensor::identity());
-        if correct {
+        if correct && any_state {
+            bmat.resize(n, Tensor::identity());
             bmat.par_iter_mut().enumerate().for_each(|(i, b)| {
                 *b = if alive[i] && mat[material[i]].has_state && !status[i].is_marker() {
                     correction_matrix(i, kernel, nl, &pb, pos, rho, mass, h, status, SolidOnly { mat, material })
@@ -452,85 +275,82 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     Tensor::identity()
                 };
             });
+        } else {
+            bmat.clear();
         }
         let bmat = &*bmat;
 
         let defgrad = &mut self.defgrad;
-        defgrad.resize(n, Tensor::identity());
         if hg.is_some() {
+            defgrad.resize(n, Tensor::identity());
             defgrad.par_iter_mut().enumerate().for_each(|(i, fi)| {
                 *fi = if alive[i] && mat[material[i]].has_state && !status[i].is_marker() {
                     let solid = SolidOnly { mat, material };
-                    reference_deformation_gradient(i, kernel, nl, &pb, pos, x0, mass, h, status, solid)
+                    hourglass::reference_deformation_gradient(i, kernel, nl, &pb, pos, x0, mass, h, status, solid)
                 } else {
                     Tensor::identity()
                 };
             });
+        } else {
+            defgrad.clear();
         }
         let defgrad = &*defgrad;
 
-        // Momentum: Σ m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij I)·∇_i W_ij + Morris viscosity + g.
+        // Momentum: the sum of the pair terms, plus the body force.
         f.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
             *acc = Vector::zeros();
             if !alive[i] || !status[i].is_integrated() || fixed[i] {
                 return;
             }
             let mi = &mat[material[i]];
-            let (ri, vi) = (rho[i], seen[i]);
-            let si = tau[i] / (ri * ri);
-            let pi_r = pr[i] / (ri * ri);
+            let (ri, vi, prs_i, solid_i) = (rho[i], seen[i], prs[i], mi.has_state);
+            let s_i = if any_tau { tau[i] } else { Tensor::zeros() };
             // Particle spacing of the artificial stress's f_ij = W(r)/W(Δp).
             let dp_i = if a_s.is_some() { (mass[i] / mi.rho0).powf(1.0 / D as f64) } else { 0.0 };
             let mut a = g;
-            for &j in nl.of(i) {
+            for j in nl.of(i) {
                 let j = j as usize;
                 if status[j].is_marker() {
                     continue;
                 }
-                let Some(Pair { r, r2, d, hb, gw }) = pair(kernel, support, pb.min_image(pos[i] - pos[j]), h[i], h[j])
-                else {
+                let Some(pg) = PairGeometry::new(kernel, support, pb.min_image(pos[i] - pos[j]), h[i], h[j]) else {
                     continue;
                 };
                 let mjm = &mat[material[j]];
-                if let (Some(hg), true, true) = (hg, mi.has_state, mjm.has_state) {
-                    let r = pb.min_image(pos[i] - pos[j]);
+                let solid_j = mjm.has_state;
+                let (mj, rj) = (mass[j], rho[j]);
+                if let (Some(hg), true, true) = (hg, solid_i, solid_j) {
                     let r0 = pb.min_image(x0[i] - x0[j]);
-                    let hb = 0.5 * (h[i] + h[j]);
-                    if let Some((c, s, e)) = hourglass_pair(
+                    let pair = hourglass::spring(
                         kernel,
                         support,
                         hg,
-                        r,
+                        pg.r,
                         r0,
-                        hb,
+                        pg.h,
                         [mi, mjm],
-                        [mass[i], mass[j]],
+                        [mass[i], mj],
                         &defgrad[i],
                         &defgrad[j],
-                    ) {
+                    );
+                    if let Some((c, s, e)) = pair {
                         a += e * (c * s / mass[i]);
                     }
                 }
                 if let Some(lj) = lj {
                     // Fluid against a wall or a solid, and the solid's reaction to the fluid.
-                    let wall_j = status[j] == LifeStatus::Wall || (mjm.has_state && !mi.has_state);
-                    let fluid_j = mi.has_state && !mjm.has_state && status[j].is_fluid_like();
+                    let wall_j = status[j] == LifeStatus::Wall || (solid_j && !solid_i);
+                    let fluid_j = solid_i && !solid_j && status[j].is_fluid_like();
                     if wall_j || fluid_j {
-                        // The range is the wall's spacing from either side, so that the pair
-                        // force is equal and opposite.
+                        // The wall's spacing and the fluid's sound speed from either side, so
+                        // that the pair force is equal and opposite.
                         let w = if fluid_j { i } else { j };
-                        let r0 = lj.cutoff * (mass[w] / rho[w]).powf(1.0 / D as f64);
-                        if d < r0 {
-                            let q = r0 / d;
-                            let q4 = q * q * q * q;
-                            // The fluid's sound speed on either side, for an equal and opposite pair.
-                            let c0 = if fluid_j { mjm.c0 } else { mi.c0 };
-                            a += r * (lj.strength_for(c0) * (q4 * q4 * q4 - q4) / r2);
-                        }
+                        let c0 = if fluid_j { mjm.c0 } else { mi.c0 };
+                        let r0 = lj.range::<D>(mass[w], rho[w]);
+                        a += WallRepulsion::acceleration(&pg, r0, lj.strength_for(c0));
                     }
                 }
-                let (mj, rj) = (mass[j], rho[j]);
-                let vij = match (mi.has_state, mjm.has_state) {
+                let v_ij = match (solid_i, solid_j) {
                     (false, true) if status[i].is_fluid_like() => vi - solid_seen[j],
                     (true, false) if status[j].is_fluid_like() => solid_seen[i] - seen[j],
                     // Fluid only: `is_fluid_like` is a life status, which a solid adult shares.
@@ -539,52 +359,40 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     }
                     _ => vi - seen[j],
                 };
-                let sj = tau[j] / (rj * rj);
-                // Corrected between solid particles only, whose strain rate is made of solid
-                // neighbours alone: the power of the corrected pair force is then their stress
-                // power, while fluid–solid pairs keep the plain symmetric form.
-                if correct && mi.has_state && mjm.has_state {
-                    let ti = si - Tensor::<D>::identity() * pi_r;
-                    let tj = sj - Tensor::<D>::identity() * (pr[j] / (rj * rj));
-                    a += (ti * (bmat[i] * gw) + tj * (bmat[j] * gw)) * mj;
-                } else if mi.has_state != mjm.has_state {
-                    // Across a fluid–solid interface only the fluid's pressure acts, on both
-                    // sides (the traction the solid carries there). The solid's own stress is
-                    // made of solid neighbours alone; set against fluid neighbours that its
-                    // continuity does not see, a tension in it pulled a free wall particle
-                    // into the blood and grew without bound. Volumes, not masses, so that a
-                    // dense solid (steel: 7.83 times the fluid) weighs as the space it fills.
-                    let pf = if mi.has_state { pr[j] } else { pr[i] };
-                    let (vol_i, vol_j) = (mass[i] / ri, mj / rj);
-                    a -= gw * (pf * (vol_i * vol_i + vol_j * vol_j) / mass[i]);
+                if correct && solid_i && solid_j {
+                    // Corrected between solid particles only, whose strain rate is made of
+                    // solid neighbours alone: the power of the corrected pair force is then
+                    // their stress power, while fluid–solid pairs keep the plain symmetric form.
+                    let t_i = s_i - Tensor::<D>::identity() * prs_i;
+                    let t_j = tau[j] - Tensor::<D>::identity() * prs[j];
+                    a += pressure::corrected(&pg, mj, &t_i, &t_j, &bmat[i], &bmat[j]);
+                } else if solid_i != solid_j {
+                    let p_f = if solid_i { pr[j] } else { pr[i] };
+                    a += fluid_solid::traction(&pg, p_f, mass[i] / ri, mj / rj, mass[i]);
                 } else {
-                    a += ((si + sj) * gw - gw * (pi_r + pr[j] / (rj * rj))) * mj;
+                    a += pressure::pressure(&pg, mj, prs_i, prs[j]);
+                    if any_tau {
+                        a += pressure::extra_stress(&pg, mj, &s_i, &tau[j]);
+                    }
                 }
                 if let Some(a_s) = a_s {
                     let rs = art[i] + art[j];
                     if rs != Tensor::<D>::zeros() {
-                        let f = kernel.w(d, hb) / kernel.w(dp_i, hb);
-                        a += rs * gw * (mj * f.powi(a_s.n));
+                        let f = kernel.w(pg.d, pg.h) / kernel.w(dp_i, pg.h);
+                        a += a_s.acceleration(&pg, &rs, mj, f);
                     }
                 }
-                let eta2 = 0.01 * hb * hb;
-                // A solid has no viscosity of its own; beside one the fluid's counts twice, as
-                // it does between fluid particles, for the same no-slip shear.
-                let mu_sum = match (mi.has_state, mjm.has_state) {
-                    (false, true) => 2.0 * mi.mu,
-                    (true, false) => 2.0 * mjm.mu,
-                    _ => mi.mu + mjm.mu,
-                };
+                let mu_sum = morris_viscosity::pair_viscosity(mi.mu, mjm.mu, solid_i, solid_j);
                 if mu_sum > 0.0 {
-                    a += vij * (mj * mu_sum / (ri * rj) * r.dot(&gw) / (r2 + eta2));
+                    a += morris_viscosity::acceleration(&pg, mj, mu_sum, ri, rj, v_ij);
                 }
                 if let Some(av) = av {
-                    let vr = vij.dot(&r);
-                    if vr < 0.0 {
-                        let mu_ij = hb * vr / (r2 + eta2);
-                        let cbar = 0.5 * (mi.c0 + mjm.c0);
-                        let pi_ij = (-av.alpha * cbar * mu_ij + av.beta * mu_ij * mu_ij) / (0.5 * (ri + rj));
-                        a -= gw * (mj * pi_ij);
+                    a += av.acceleration(&pg, v_ij, 0.5 * (mi.c0 + mjm.c0), ri, rj, mj);
+                }
+                if !user.is_empty() {
+                    let ctx = PairContext { i, j, geometry: &pg, vel: seen, rho, p: pr, mass, status, material };
+                    for t in user {
+                        a += t.acceleration(&ctx);
                     }
                 }
             }

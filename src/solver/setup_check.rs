@@ -50,7 +50,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             let mut theta = mass[i] / rho[i] * kernel.w(0.0, h[i]);
             let mut grad = Vector::<D>::zeros();
             let (mut to_wall, mut n_wall) = (Vector::<D>::zeros(), 0usize);
-            for &j in nl.of(i) {
+            for j in nl.of(i) {
                 let j = j as usize;
                 if status[j].is_marker() || mat[material[j]].has_state {
                     continue;
