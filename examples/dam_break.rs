@@ -80,22 +80,22 @@ fn build<const D: usize>(dx: f64) -> sphkit::Result<Simulation<D, WendlandC2>> {
     let depth = 1.0;
     let w = layers as f64 * dx;
     let corner = |x: f64, y: f64, z: f64| Vector::<D>::from_fn(|k, _| [x, y, z][k]);
-    let mut inits = Vec::new();
     let mass = RHO0 * dx.powi(D as i32);
-    for x in lattice(corner(0.0, 0.0, 0.0), corner(A, H, depth), dx) {
+    // Streamed into the store rather than collected first: a list of initial data beside the
+    // store would be the run's peak memory.
+    let water = lattice(corner(0.0, 0.0, 0.0), corner(A, H, depth), dx).into_iter().map(|x| {
         let rho = Material::<D>::density(&fluid, RHO0 * G * (H - x[1]));
-        inits.push(ParticleInit::new(x, mass, rho, h));
-    }
+        ParticleInit::new(x, mass, rho, h)
+    });
     // Walls: bottom, left, right (and front/back in 3D), open at the top.
     // Walls up to 1.5 H: the run-up on the far wall during the first second stays below.
     let top = 1.5 * H;
     let (zlo, zhi) = if D == 3 { (-w, depth + w) } else { (0.0, 0.0) };
-    for x in lattice(corner(-w, -w, zlo), corner(TANK + w, top, zhi), dx) {
-        let inside = x[0] > 0.0 && x[0] < TANK && x[1] > 0.0 && (D < 3 || (x[2] > 0.0 && x[2] < depth));
-        if !inside {
-            inits.push(ParticleInit::new(x, mass, RHO0, h).with_status(LifeStatus::Wall));
-        }
-    }
+    let walls = lattice(corner(-w, -w, zlo), corner(TANK + w, top, zhi), dx)
+        .into_iter()
+        .filter(|x| !(x[0] > 0.0 && x[0] < TANK && x[1] > 0.0 && (D < 3 || (x[2] > 0.0 && x[2] < depth))))
+        .map(|x| ParticleInit::new(x, mass, RHO0, h).with_status(LifeStatus::Wall));
+    let particles = Particles::from_inits(water.chain(walls))?;
     let mut g = Vector::<D>::zeros();
     g[1] = -G;
     let params = SolverParams {
@@ -104,7 +104,7 @@ fn build<const D: usize>(dx: f64) -> sphkit::Result<Simulation<D, WendlandC2>> {
         density_diffusion: Some(0.1),
         ..Default::default()
     };
-    SimulationBuilder::new(Particles::from_inits(inits)?, WendlandC2).material(fluid).params(params).build()
+    SimulationBuilder::new(particles, WendlandC2).material(fluid).params(params).build()
 }
 
 fn run<const D: usize>(args: &Args) -> sphkit::Result<bool> {
@@ -132,6 +132,7 @@ fn run<const D: usize>(args: &Args) -> sphkit::Result<bool> {
     }
     let t0 = sim.timings().total;
     let s0 = sim.timings().search;
+    let (r0, f0) = (sim.timings().rates, sim.timings().forces);
     let ps0 = sim.timings().particle_steps;
     let mut ritter_ok = true;
     let mut front = A;
@@ -181,12 +182,11 @@ fn run<const D: usize>(args: &Args) -> sphkit::Result<bool> {
     }
     let ok = escaped == 0 && ritter_ok;
     let tm = sim.timings();
+    // Over the timed steps only: the search made while building the simulation is not one.
+    let (rates, forces) = ((tm.rates - r0).as_secs_f64(), (tm.forces - f0).as_secs_f64());
     println!(
-        "  time by pass: rates {:.2} s, forces {:.2} s, search {:.2} s, the rest {:.2} s",
-        tm.rates.as_secs_f64(),
-        tm.forces.as_secs_f64(),
-        tm.search.as_secs_f64(),
-        (tm.total - tm.rates - tm.forces - tm.search).as_secs_f64()
+        "  time by pass: rates {rates:.2} s, forces {forces:.2} s, search {search:.2} s, the rest {:.2} s",
+        (wall - rates - forces - search).max(0.0)
     );
     println!(
         "  {:.3e} fluid particle-steps/s, {:.1} % of the time in neighbour search ({} steps in {wall:.2} s)",

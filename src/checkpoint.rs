@@ -22,7 +22,9 @@ pub(crate) const MAGIC: &[u8; 8] = b"SPHKITCK";
 
 /// Version of the layout after the magic bytes; bumped whenever the stored state changes.
 /// Version 2: the body's length and CRC-32 after the header, the set-up's fingerprint.
-pub(crate) const VERSION: u32 = 2;
+/// Version 3: the neighbour lists as one table (offsets + indices); a store may carry no
+/// stresses.
+pub(crate) const VERSION: u32 = 3;
 
 /// CRC-32 (IEEE) of `bytes`: detects every single-bit flip and every burst of up to 32 bits.
 pub(crate) fn crc32(bytes: &[u8]) -> u32 {

@@ -146,9 +146,9 @@ pub struct ParticleFields<'a, const D: usize> {
     pub drho: &'a mut [f64],
     /// Pressures.
     pub p: &'a mut [f64],
-    /// Material states.
+    /// Material states (empty where the store carries none, see [`Particles::carries_stress`]).
     pub stress: &'a mut [Tensor<D>],
-    /// Material state rates.
+    /// Material state rates (empty with `stress`).
     pub dstress: &'a mut [Tensor<D>],
     /// Masses.
     pub mass: &'a [f64],
@@ -197,6 +197,9 @@ pub struct Particles<const D: usize> {
     free: Vec<usize>,
     next_id: u64,
     generation: u64,
+    /// No `stress` and `dstress` arrays (both empty): no material of the run has a state or an
+    /// extra stress, and two tensors per particle would be a third of the store.
+    stressless: bool,
 }
 
 macro_rules! accessors {
@@ -221,9 +224,12 @@ impl<const D: usize> Particles<D> {
         Self::default()
     }
 
-    /// Builds a store from initial data, validating every particle.
+    /// Builds a store from initial data, validating every particle. The store carries
+    /// stresses only if some particle has a non-zero one ([`carries_stress`](Self::carries_stress));
+    /// a simulation whose materials need them adds them when it is built.
     pub fn from_inits(inits: impl IntoIterator<Item = ParticleInit<D>>) -> Result<Self> {
         let mut p = Self::new();
+        p.stressless = true;
         for init in inits {
             p.spawn(init)?;
         }
@@ -239,8 +245,9 @@ impl<const D: usize> Particles<D> {
         p, p_mut: f64, "pressure";
         mass, mass_mut: f64, "mass";
         h, h_mut: f64, "smoothing length";
-        stress, stress_mut: Tensor<D>, "material state: deviatoric (solid) or viscous (fluid) stress";
-        dstress, dstress_mut: Tensor<D>, "rate of the material state";
+        stress, stress_mut: Tensor<D>, "material state: deviatoric (solid) or viscous (fluid) stress \
+            (empty where the store carries none, see [`Particles::carries_stress`])";
+        dstress, dstress_mut: Tensor<D>, "rate of the material state (empty with `stress`)";
         status, status_mut: LifeStatus, "life status";
         material, material_mut: usize, "material index";
         init_pos, init_pos_mut: Vector<D>, "initial (reference) position";
@@ -321,6 +328,14 @@ impl<const D: usize> Particles<D> {
     /// the others, the free list exactly the dead slots, materials and ids in range.
     pub(crate) fn check_layout(&self, n_materials: usize) -> std::result::Result<(), String> {
         let n = self.len();
+        let tensors = if self.stressless { 0 } else { n };
+        if self.stress.len() != tensors || self.dstress.len() != tensors {
+            return Err(format!(
+                "stress arrays of length {} and {}, {tensors} expected",
+                self.stress.len(),
+                self.dstress.len()
+            ));
+        }
         let lens = [
             self.vel.len(),
             self.acc.len(),
@@ -329,8 +344,6 @@ impl<const D: usize> Particles<D> {
             self.p.len(),
             self.mass.len(),
             self.h.len(),
-            self.stress.len(),
-            self.dstress.len(),
             self.status.len(),
             self.material.len(),
             self.init_pos.len(),
@@ -358,6 +371,31 @@ impl<const D: usize> Particles<D> {
         Ok(())
     }
 
+    /// Whether the store holds a material state and its rate per slot ([`stress`](Self::stress),
+    /// [`dstress`](Self::dstress)); where it does not, both are empty slices. A simulation
+    /// drops them when none of its materials has a state or an extra stress
+    /// ([`Material::has_state`](crate::Material::has_state),
+    /// [`Material::needs_velocity_gradient`](crate::Material::needs_velocity_gradient)) and
+    /// every particle's stress is zero (64 bytes per particle in 2D, 144 in 3D), and adds them
+    /// when one does.
+    pub fn carries_stress(&self) -> bool {
+        !self.stressless
+    }
+
+    /// Keeps (`true`, zeros for every slot where there were none) or drops (`false`, freeing
+    /// the arrays) the per-slot material state and its rate. Spawning a particle with a
+    /// non-zero stress into a store without them brings them back.
+    pub fn set_carries_stress(&mut self, carry: bool) {
+        self.stressless = !carry;
+        if carry {
+            self.stress.resize(self.len(), Tensor::zeros());
+            self.dstress.resize(self.len(), Tensor::zeros());
+        } else {
+            self.stress = Vec::new();
+            self.dstress = Vec::new();
+        }
+    }
+
     /// The id the next spawned particle will get.
     pub fn next_id(&self) -> u64 {
         self.next_id
@@ -367,6 +405,10 @@ impl<const D: usize> Particles<D> {
     pub fn spawn(&mut self, init: ParticleInit<D>) -> Result<usize> {
         let slot = self.free.last().copied().unwrap_or(self.len());
         init.validate(slot)?;
+        if self.stressless && init.stress != Tensor::<D>::zeros() {
+            // A state given is a state kept: the store carries stresses again.
+            self.set_carries_stress(true);
+        }
         let id = self.next_id;
         self.next_id += 1;
         self.generation += 1;
@@ -380,8 +422,10 @@ impl<const D: usize> Particles<D> {
             self.p[slot] = 0.0;
             self.mass[slot] = init.mass;
             self.h[slot] = init.h;
-            self.stress[slot] = init.stress;
-            self.dstress[slot] = Tensor::zeros();
+            if !self.stressless {
+                self.stress[slot] = init.stress;
+                self.dstress[slot] = Tensor::zeros();
+            }
             self.status[slot] = init.status;
             self.material[slot] = init.material;
             self.init_pos[slot] = init_pos;
@@ -399,8 +443,10 @@ impl<const D: usize> Particles<D> {
             self.p.push(0.0);
             self.mass.push(init.mass);
             self.h.push(init.h);
-            self.stress.push(init.stress);
-            self.dstress.push(Tensor::zeros());
+            if !self.stressless {
+                self.stress.push(init.stress);
+                self.dstress.push(Tensor::zeros());
+            }
             self.status.push(init.status);
             self.material.push(init.material);
             self.init_pos.push(init_pos);
@@ -421,7 +467,7 @@ impl<const D: usize> Particles<D> {
             rho: self.rho[i],
             mass: self.mass[i],
             h: self.h[i],
-            stress: self.stress[i],
+            stress: self.stress.get(i).copied().unwrap_or_else(Tensor::zeros),
             status: self.status[i],
             material: self.material[i],
             fixed: self.fixed[i],
@@ -466,7 +512,9 @@ impl<const D: usize> Particles<D> {
             seen[i] = true;
         }
         fn gather<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
-            *v = order.iter().map(|&i| v[i].clone()).collect();
+            if !v.is_empty() {
+                *v = order.iter().map(|&i| v[i].clone()).collect();
+            }
         }
         gather(&mut self.pos, order);
         gather(&mut self.vel, order);

@@ -24,12 +24,14 @@ fn tmp(name: &str) -> std::path::PathBuf {
 fn fingerprint<const D: usize>(sim: &Simulation<D, impl Kernel<D>>) -> Vec<u64> {
     let p = sim.particles();
     let mut out = vec![sim.time().to_bits(), sim.dt().to_bits(), sim.step_count(), p.len() as u64, p.next_id()];
+    out.push(p.carries_stress() as u64);
     for i in p.alive_indices() {
         out.push(p.id()[i]);
         out.push(p.status()[i].code() as u64);
         out.extend(p.pos()[i].iter().chain(p.vel()[i].iter()).chain(p.acc()[i].iter()).map(|x| x.to_bits()));
         out.extend([p.rho()[i], p.p()[i]].iter().map(|x| x.to_bits()));
-        out.extend(p.stress()[i].iter().map(|x| x.to_bits()));
+        // A fluid-only store carries no stresses (the slice is empty).
+        out.extend(p.stress().get(i).into_iter().flat_map(|s| s.iter()).map(|x| x.to_bits()));
     }
     out
 }

@@ -16,7 +16,8 @@ fn check<const D: usize, K: Kernel<D>>(k: &K, name: &str) {
             (got - want).abs() <= 1e-12 * scale,
             "{name} {D}D at r = {r:.4} (support {rc:.4}): {got:e} against {want:e}"
         );
-        if r >= rc {
+        // Beyond the support (at its edge, r/h may round to just below it: the first check holds).
+        if r > rc * (1.0 + 1e-12) {
             assert_eq!(got, 0.0, "{name} {D}D outside the support");
         }
     }

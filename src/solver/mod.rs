@@ -239,6 +239,13 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
                 particles.fixed_mut()[i] = true;
             }
         }
+        // Two tensors per particle that nothing reads: dropped (a third of a fluid's store).
+        let stress_used = mat.iter().any(|m| m.has_state || m.needs_grad);
+        if stress_used {
+            particles.set_carries_stress(true);
+        } else if particles.stress().iter().all(|s| *s == Tensor::<D>::zeros()) {
+            particles.set_carries_stress(false);
+        }
         let fingerprint = checkpoint::Fingerprint::new(&particles, &boundaries);
         let mut sim = Simulation {
             fingerprint,
@@ -575,22 +582,24 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let mat = &self.mat;
         let f = self.particles.fields();
         let (vel, drho, dstress) = (&*f.vel, &*f.drho, &*f.dstress);
-        f.pos.par_iter_mut().zip(f.rho.par_iter_mut()).zip(f.stress.par_iter_mut()).enumerate().for_each(
-            |(i, ((x, r), s))| {
-                if !f.alive[i] {
-                    return;
-                }
-                if !f.fixed[i] {
-                    *x = pb.wrap(*x + vel[i] * dt);
-                }
-                if f.status[i].is_integrated() {
-                    *r += drho[i] * dt;
-                    if mat[f.material[i]].has_state {
-                        *s += dstress[i] * dt;
-                    }
-                }
-            },
-        );
+        let (alive, status, material) = (f.alive, f.status, f.material);
+        f.pos.par_iter_mut().zip(f.rho.par_iter_mut()).enumerate().for_each(|(i, (x, r))| {
+            if !alive[i] {
+                return;
+            }
+            if !f.fixed[i] {
+                *x = pb.wrap(*x + vel[i] * dt);
+            }
+            if status[i].is_integrated() {
+                *r += drho[i] * dt;
+            }
+        });
+        // Empty where no material has a state (the store then carries none).
+        f.stress.par_iter_mut().enumerate().for_each(|(i, s)| {
+            if alive[i] && status[i].is_integrated() && mat[material[i]].has_state {
+                *s += dstress[i] * dt;
+            }
+        });
     }
 
     fn shepard_density(&mut self) {

@@ -45,9 +45,12 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             }
         });
         let seen = &*seen;
-        f.drho.par_iter_mut().zip(f.dstress.par_iter_mut()).enumerate().for_each(|(i, (dr, ds))| {
+        // The state rate only where the store carries a state (some material has one).
+        let rate_of = |i: usize, dr: &mut f64, mut ds: Option<&mut Tensor<D>>| {
             *dr = 0.0;
-            *ds = Tensor::zeros();
+            if let Some(ds) = ds.as_deref_mut() {
+                *ds = Tensor::zeros();
+            }
             // Fixed particles keep their position, not their state: a clamped part of a solid is
             // still strained by its free neighbours and must carry the bending stress.
             if !alive[i] || !status[i].is_integrated() {
@@ -87,7 +90,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 // objective rate would grow |S| by (ω dt)² every step.
                 let mat_i = &materials[material[i]];
                 let half = state[i] + mat_i.state_rate(&l, &state[i]) * offset;
-                *ds = mat_i.state_rate(&l, &half);
+                if let Some(ds) = ds {
+                    *ds = mat_i.state_rate(&l, &half);
+                }
                 if correct {
                     // The pressure of a solid carries most of its stiffness (K > G): near a free
                     // surface the plain SPH divergence misses the truncated part of the support
@@ -95,7 +100,16 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     *dr = -ri * l.trace();
                 }
             }
-        });
+        };
+        if f.dstress.is_empty() {
+            f.drho.par_iter_mut().enumerate().for_each(|(i, dr)| rate_of(i, dr, None));
+        } else {
+            f.drho
+                .par_iter_mut()
+                .zip(f.dstress.par_iter_mut())
+                .enumerate()
+                .for_each(|(i, (dr, ds))| rate_of(i, dr, Some(ds)));
+        }
     }
 
     /// Pressure (equation of state), wall dummy values (Adami et al. 2012), extra stress and
