@@ -233,6 +233,8 @@ impl<const D: usize> Particles<D> {
         for init in inits {
             p.spawn(init)?;
         }
+        // Grown by doubling: up to half of each array's room would stay unused for the run.
+        p.shrink_to_fit();
         Ok(p)
     }
 
@@ -394,6 +396,27 @@ impl<const D: usize> Particles<D> {
             self.stress = Vec::new();
             self.dstress = Vec::new();
         }
+    }
+
+    /// Frees the room of every per-slot array beyond its slots.
+    pub fn shrink_to_fit(&mut self) {
+        self.pos.shrink_to_fit();
+        self.vel.shrink_to_fit();
+        self.acc.shrink_to_fit();
+        self.rho.shrink_to_fit();
+        self.drho.shrink_to_fit();
+        self.p.shrink_to_fit();
+        self.mass.shrink_to_fit();
+        self.h.shrink_to_fit();
+        self.stress.shrink_to_fit();
+        self.dstress.shrink_to_fit();
+        self.status.shrink_to_fit();
+        self.material.shrink_to_fit();
+        self.init_pos.shrink_to_fit();
+        self.fixed.shrink_to_fit();
+        self.group.shrink_to_fit();
+        self.id.shrink_to_fit();
+        self.alive.shrink_to_fit();
     }
 
     /// The id the next spawned particle will get.

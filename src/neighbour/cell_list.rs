@@ -50,8 +50,9 @@ pub struct CellList<const D: usize> {
     sorted_h: Vec<f64>,
     /// Grid of cells one radius wide that [`NeighbourSearch::cell_order`] sorts by.
     order_grid: Option<Grid<D>>,
-    /// That order, computed when first asked for after a search.
-    order: std::sync::OnceLock<Vec<usize>>,
+    /// That order (scratch of [`NeighbourSearch::cell_order`]) and its cells' starts.
+    order: Vec<usize>,
+    order_start: Vec<usize>,
 }
 
 impl<const D: usize> Default for CellList<D> {
@@ -85,24 +86,26 @@ struct Verlet<const D: usize> {
     row: Vec<u32>,
 }
 
-/// What a slot held at a search: the lists of a slot whose tag changed are rebuilt.
+/// What a slot held at a search: the lists of a slot whose tag changed are rebuilt. One word:
+/// the particle's id (ids count up from 0 and stay far below 2^63) shifted left, and a low bit
+/// that marks a fixed boundary particle, whose pairs with other such particles are not kept;
+/// all ones for a dead slot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct SlotTag {
-    alive: bool,
-    id: u64,
-    /// A fixed boundary particle, whose pairs with other such particles are not kept.
-    fixed_boundary: bool,
-}
+struct SlotTag(u64);
 
 impl SlotTag {
-    const DEAD: Self = Self { alive: false, id: 0, fixed_boundary: false };
+    const DEAD: Self = Self(u64::MAX);
 
     fn of<const D: usize>(p: &Particles<D>, i: usize) -> Self {
         if p.alive()[i] {
-            Self { alive: true, id: p.id()[i], fixed_boundary: is_fixed_boundary(p.status()[i]) }
+            Self((p.id()[i] << 1) | is_fixed_boundary(p.status()[i]) as u64)
         } else {
             Self::DEAD
         }
+    }
+
+    fn alive(self) -> bool {
+        self != Self::DEAD
     }
 }
 
@@ -192,7 +195,8 @@ impl<const D: usize> CellList<D> {
             sorted_pos: Vec::new(),
             sorted_h: Vec::new(),
             order_grid: None,
-            order: std::sync::OnceLock::new(),
+            order: Vec::new(),
+            order_start: Vec::new(),
         }
     }
 
@@ -263,8 +267,52 @@ impl<const D: usize> CellList<D> {
     }
 }
 
+/// Sorts the live slots by cell `key` (slots ascending within a cell) into `sorted` and tells
+/// whether it did so densely: a counting sort while the cells cost no more than a few words
+/// per particle (`start` then holds each cell's first entry, one entry more than cells), else
+/// a sort of (key, slot) pairs left in `pairs` (and `start` empty). Both give the order of a
+/// sort of the pairs; the counting sort without their 16 bytes per particle.
+fn sort_by_cell<const D: usize>(
+    particles: &Particles<D>,
+    key: impl Fn(usize) -> u64,
+    n_cells: u64,
+    sorted: &mut Vec<usize>,
+    start: &mut Vec<usize>,
+    pairs: &mut Vec<(u64, usize)>,
+) -> bool {
+    sorted.clear();
+    start.clear();
+    if n_cells as usize <= 32 * particles.n_alive() + 4096 {
+        let n_cells = n_cells as usize;
+        start.resize(n_cells + 1, 0);
+        for i in particles.alive_indices() {
+            start[key(i) as usize + 1] += 1;
+        }
+        for c in 0..n_cells {
+            start[c + 1] += start[c];
+        }
+        sorted.resize(particles.n_alive(), 0);
+        for i in particles.alive_indices() {
+            let c = key(i) as usize;
+            sorted[start[c]] = i;
+            start[c] += 1;
+        }
+        // Each start has moved on to the next cell's: back by one cell.
+        start.copy_within(0..n_cells, 1);
+        start[0] = 0;
+        true
+    } else {
+        pairs.clear();
+        pairs.extend(particles.alive_indices().map(|i| (key(i), i)));
+        pairs.par_sort_unstable();
+        sorted.extend(pairs.iter().map(|p| p.1));
+        false
+    }
+}
+
 impl<const D: usize> CellList<D> {
-    /// Sorts the live particles into cells at least `radius / REACH` wide over `lo..hi`.
+    /// Sorts the live particles into cells at least `radius / REACH` wide over `lo..hi`, with
+    /// their positions (and smoothing lengths if `with_h`) in that order.
     fn sort_into_cells(
         &mut self,
         particles: &Particles<D>,
@@ -272,43 +320,31 @@ impl<const D: usize> CellList<D> {
         hi: [f64; D],
         radius: f64,
         periodic: &PeriodicBox<D>,
+        with_h: bool,
     ) -> Result<Grid<D>> {
         let grid = Self::build_grid(lo, hi, radius, REACH, periodic)?;
         let pos = particles.pos();
-        let mut pairs = std::mem::take(&mut self.pairs);
-        pairs.clear();
-        pairs.extend(particles.alive_indices().map(|i| (grid.key(&grid.coords(&pos[i])), i)));
-        pairs.par_sort_unstable();
-        self.sorted.clear();
-        self.sorted.extend(pairs.iter().map(|p| p.1));
+        let key = |i: usize| grid.key(&grid.coords(&pos[i]));
         let n_cells: u64 = grid.dims.iter().product();
-        self.dense_start.clear();
         self.sparse_keys.clear();
         self.sparse_start.clear();
-        // Dense while the cell array costs no more than a few words per particle.
-        if n_cells as usize <= 32 * pairs.len() + 4096 {
-            self.dense_start.resize(n_cells as usize + 1, 0);
-            for &(key, _) in &pairs {
-                self.dense_start[key as usize + 1] += 1;
-            }
-            for c in 0..n_cells as usize {
-                self.dense_start[c + 1] += self.dense_start[c];
-            }
-        } else {
-            for (idx, &(key, _)) in pairs.iter().enumerate() {
+        let dense = sort_by_cell(particles, key, n_cells, &mut self.sorted, &mut self.dense_start, &mut self.pairs);
+        if !dense {
+            for (idx, &(key, _)) in self.pairs.iter().enumerate() {
                 if self.sparse_keys.last() != Some(&key) {
                     self.sparse_keys.push(key);
                     self.sparse_start.push(idx);
                 }
             }
-            self.sparse_start.push(pairs.len());
+            self.sparse_start.push(self.pairs.len());
         }
-        self.pairs = pairs;
-        let h = particles.h();
         self.sorted_pos.clear();
         self.sorted_pos.extend(self.sorted.iter().map(|&j| pos[j]));
         self.sorted_h.clear();
-        self.sorted_h.extend(self.sorted.iter().map(|&j| h[j]));
+        if with_h {
+            let h = particles.h();
+            self.sorted_h.extend(self.sorted.iter().map(|&j| h[j]));
+        }
         Ok(grid)
     }
 
@@ -352,8 +388,11 @@ impl<const D: usize> CellList<D> {
             cell[0] = a;
             let key = grid.key(&cell);
             let range = self.keys_range(key, key + (b - a));
-            let (xs, hs, slots) = (&self.sorted_pos[range.clone()], &self.sorted_h[range.clone()], &self.sorted[range]);
-            for ((xj, &hj), &j) in xs.iter().zip(hs).zip(slots) {
+            // Smoothing lengths only where the pair rule reads them (no skin).
+            let hs = self.sorted_h.get(range.clone()).unwrap_or(&[]);
+            let (xs, slots) = (&self.sorted_pos[range.clone()], &self.sorted[range]);
+            for (k, (xj, &j)) in xs.iter().zip(slots).enumerate() {
+                let hj = hs.get(k).copied().unwrap_or(0.0);
                 let d = xi - xj;
                 let r2 = if wraps { periodic.min_image(d).norm_squared() } else { d.norm_squared() };
                 if accept(r2, hi, hj) && j != i && stores_pair(si, status[j]) {
@@ -411,7 +450,7 @@ impl<const D: usize> CellList<D> {
         v.slots.resize(n, SlotTag::DEAD);
         // What a changed slot held leaves the rows it was a candidate in.
         for &r in &changed {
-            if v.slots[r].alive {
+            if v.slots[r].alive() {
                 for k in 0..out.row(r).len() {
                     let j = out.row(r)[k] as usize;
                     out.remove(j, r as u32);
@@ -492,11 +531,10 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         }
         let (lo, hi) = Self::bounds(particles);
         self.order_grid = Some(Self::build_grid(lo, hi, rc, 1, periodic)?);
-        self.order = std::sync::OnceLock::new();
         let radius = self.widened(rc, periodic);
         if radius <= rc {
             self.verlet.built = false;
-            let grid = self.sort_into_cells(particles, lo, hi, rc, periodic)?;
+            let grid = self.sort_into_cells(particles, lo, hi, rc, periodic, true)?;
             let accept = |r2, hi, hj| within_support(r2, hi, hj, support);
             out.build(n, particles.generation(), |i, list| {
                 if alive[i] {
@@ -507,7 +545,8 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         }
         if !self.keep_candidates(particles, rc, periodic, out) {
             self.verlet.built = false;
-            let grid = self.sort_into_cells(particles, lo, hi, radius, periodic)?;
+            // Candidates by distance alone: the smoothing lengths are not copied.
+            let grid = self.sort_into_cells(particles, lo, hi, radius, periodic, false)?;
             let r2max = radius * radius;
             let accept = |r2, _, _| r2 < r2max;
             let token = NEXT_TOKEN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
@@ -531,21 +570,15 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
             let r2 = if wraps { periodic.min_image(d).norm_squared() } else { d.norm_squared() };
             within_support(r2, h[i], h[j as usize], support)
         });
-        // `cell_order` reads the present positions.
-        self.sorted.clear();
-        self.sorted.extend(particles.alive_indices());
-        self.sorted_pos.clear();
-        self.sorted_pos.extend(self.sorted.iter().map(|&j| pos[j]));
         Ok(())
     }
 
-    fn cell_order(&self) -> Option<&[usize]> {
+    fn cell_order(&mut self, particles: &Particles<D>) -> Option<&[usize]> {
         let grid = self.order_grid.as_ref()?;
-        Some(self.order.get_or_init(|| {
-            let mut pairs: Vec<(u64, usize)> =
-                self.sorted_pos.iter().zip(&self.sorted).map(|(x, &i)| (grid.key(&grid.coords(x)), i)).collect();
-            pairs.par_sort_unstable();
-            pairs.into_iter().map(|p| p.1).collect()
-        }))
+        let pos = particles.pos();
+        let n_cells: u64 = grid.dims.iter().product();
+        let key = |i: usize| grid.key(&grid.coords(&pos[i]));
+        sort_by_cell(particles, key, n_cells, &mut self.order, &mut self.order_start, &mut self.pairs);
+        Some(&self.order)
     }
 }

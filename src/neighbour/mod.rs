@@ -58,9 +58,10 @@ pub trait NeighbourSearch<const D: usize>: Send + Sync {
         out: &mut NeighbourList,
     ) -> Result<()>;
 
-    /// Live slots in cell order from the last search, if the method has cells; the solver uses it
-    /// to sort the particle store for memory locality.
-    fn cell_order(&self) -> Option<&[usize]> {
+    /// Live slots of `particles` (as they are at the last search) in the order of the cells of
+    /// that search, if the method has cells; the solver uses it to sort the particle store for
+    /// memory locality.
+    fn cell_order(&mut self, _particles: &Particles<D>) -> Option<&[usize]> {
         None
     }
 }

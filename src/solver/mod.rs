@@ -97,8 +97,12 @@ pub struct Simulation<const D: usize, K: Kernel<D>> {
     tau: Vec<Tensor<D>>,
     /// `p/ρ²` of each particle at the last force evaluation.
     prs: Vec<f64>,
-    /// Wall pressure and density before they are applied.
+    /// Per-particle sums of the Shepard filter and of the summation density (scratch).
     wall_scratch: Vec<(f64, f64)>,
+    /// The live walls and mothers, and their dummy pressure, density and velocity (scratch of
+    /// the force pass: one entry per wall, not per particle).
+    wall_slots: Vec<u32>,
+    wall_values: Vec<(f64, f64, Vector<D>)>,
     /// Artificial stress `R_i` of solid particles (zero elsewhere).
     art_stress: Vec<Tensor<D>>,
     /// Kernel-gradient correction of solid particles (identity elsewhere).
@@ -270,6 +274,8 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
             tau: Vec::new(),
             prs: Vec::new(),
             wall_scratch: Vec::new(),
+            wall_slots: Vec::new(),
+            wall_values: Vec::new(),
             art_stress: Vec::new(),
             bmat: Vec::new(),
             defgrad: Vec::new(),
@@ -529,8 +535,8 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         self.search_neighbours()?;
         let sort = self.params.sort_every > 0 && (self.step + 1).is_multiple_of(self.params.sort_every);
         if sort {
-            if let Some(order) = self.search.cell_order().map(|o| o.to_vec()) {
-                self.particles.reorder(&order)?;
+            if let Some(order) = self.search.cell_order(&self.particles) {
+                self.particles.reorder(order)?;
                 self.search_neighbours()?;
             }
         }

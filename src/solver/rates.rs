@@ -146,18 +146,20 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             }
         });
 
-        // Wall dummy particles read only fluid neighbours: compute into scratch, then apply.
+        // Wall dummy particles read only fluid neighbours: compute into scratch (one entry per
+        // wall or mother, not per particle), then apply.
         let seen = &mut self.vel_seen;
-        let wall = &mut self.wall_scratch;
         seen.resize(n, Vector::zeros());
-        wall.resize(n, (0.0, 0.0));
+        seen.par_iter_mut().zip(vel.par_iter()).for_each(|(s, v)| *s = *v);
+        let walls = &mut self.wall_slots;
+        walls.clear();
+        walls.extend((0..n).filter(|&i| alive[i] && status[i].is_wall_like()).map(|i| i as u32));
+        let values = &mut self.wall_values;
+        values.resize(walls.len(), (0.0, 0.0, Vector::zeros()));
         {
             let (pr, rho) = (&*f.p, &*f.rho);
-            seen.par_iter_mut().zip(wall.par_iter_mut()).enumerate().for_each(|(i, (vs, wl))| {
-                *vs = vel[i];
-                if !alive[i] || !status[i].is_wall_like() {
-                    return;
-                }
+            values.par_iter_mut().zip(walls.par_iter()).for_each(|(out, &i)| {
+                let i = i as usize;
                 let mut sums = FluidSums::new();
                 for j in nl.of(i) {
                     let j = j as usize;
@@ -170,24 +172,21 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     let w = kernel.w(r.norm(), 0.5 * (h[i] + h[j]));
                     sums.add(w, pr[j], rho[j], vel[j], r, g);
                 }
-                *wl = match sums.pressure() {
+                *out = match sums.pressure() {
                     Some(pw) => {
                         // Walls mirror the fluid velocity for no-slip; mothers continue the
                         // inflow and show the fluid their prescribed velocity as it is.
-                        if status[i] == LifeStatus::Wall {
-                            *vs = sums.dummy_velocity(vel[i]);
-                        }
-                        (pw, materials[material[i]].density(pw))
+                        let v = if status[i] == LifeStatus::Wall { sums.dummy_velocity(vel[i]) } else { vel[i] };
+                        (pw, materials[material[i]].density(pw), v)
                     }
-                    None => (0.0, mat[material[i]].rho0),
+                    None => (0.0, mat[material[i]].rho0, vel[i]),
                 };
             });
         }
-        f.p.par_iter_mut().zip(f.rho.par_iter_mut()).enumerate().for_each(|(i, (pi, ri))| {
-            if alive[i] && status[i].is_wall_like() {
-                (*pi, *ri) = wall[i];
-            }
-        });
+        for (&i, &(pw, rw, vw)) in walls.iter().zip(values.iter()) {
+            let i = i as usize;
+            (f.p[i], f.rho[i], seen[i]) = (pw, rw, vw);
+        }
         let (pr, rho) = (&*f.p, &*f.rho);
         let seen = &*seen;
         // p/ρ² once per particle rather than once per pair.
