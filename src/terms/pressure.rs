@@ -25,7 +25,7 @@ pub fn extra_stress<const D: usize>(g: &PairGeometry<D>, m_j: f64, s_i: &Tensor<
 }
 
 /// Between solid particles with the kernel-gradient correction: `m_j (T_i B_i + T_j B_j) ∇_i W_ij`
-/// with `T = σ/ρ²` and `B` each side's correction ([`super::velocity_gradient::correction_matrix`]).
+/// with `T = σ/ρ²` and `B` each side's correction (the correction matrix of `velocity_gradient`).
 /// Applying to each side the correction of its own velocity gradient keeps the force
 /// antisymmetric (momentum is conserved) and its power equal to the stress power of the corrected
 /// strain rate.
