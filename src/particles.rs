@@ -524,38 +524,61 @@ impl<const D: usize> Particles<D> {
                 reason: format!("must list all {} live particles", self.n_alive()),
             });
         }
-        let mut seen = vec![false; self.len()];
+        // One mark per slot: 1 for the slots listed (checked once each), then the pass number
+        // of each field's permutation below.
+        let mut mark = vec![0u8; self.len()];
         for &i in order {
-            if !self.is_alive(i) || seen[i] {
+            if !self.is_alive(i) || mark[i] != 0 {
                 return Err(SphError::InvalidParticle {
                     index: i,
                     reason: "reorder lists a dead or repeated slot".into(),
                 });
             }
-            seen[i] = true;
+            mark[i] = 1;
         }
-        fn gather<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
-            if !v.is_empty() {
-                *v = order.iter().map(|&i| v[i].clone()).collect();
+        // The permutation of all slots whose first `order.len()` entries are `order`, the dead
+        // slots after them (then cut off), applied to each field in place along its cycles:
+        // gathering into new arrays instead would hold a second copy of the largest field.
+        let dead: Vec<usize> = (0..self.len()).filter(|&i| mark[i] == 0).collect();
+        let m = order.len();
+        let source = |k: usize| if k < m { order[k] } else { dead[k - m] };
+        let mut pass = 1u8;
+        let mut permute = |v: &mut dyn FnMut(usize, usize), len: usize| {
+            if len == 0 {
+                return;
             }
+            pass += 1;
+            for k in 0..len {
+                if mark[k] == pass {
+                    continue;
+                }
+                // Slot j takes what its source held: swap along the cycle through k.
+                let mut j = k;
+                loop {
+                    mark[j] = pass;
+                    let src = source(j);
+                    if src == k {
+                        break;
+                    }
+                    v(j, src);
+                    j = src;
+                }
+            }
+        };
+        macro_rules! permute_fields {
+            ($($field:ident),*) => {
+                $(
+                    let len = self.$field.len();
+                    permute(&mut |a, b| self.$field.swap(a, b), len);
+                    self.$field.truncate(m);
+                )*
+            };
         }
-        gather(&mut self.pos, order);
-        gather(&mut self.vel, order);
-        gather(&mut self.acc, order);
-        gather(&mut self.rho, order);
-        gather(&mut self.drho, order);
-        gather(&mut self.p, order);
-        gather(&mut self.mass, order);
-        gather(&mut self.h, order);
-        gather(&mut self.stress, order);
-        gather(&mut self.dstress, order);
-        gather(&mut self.status, order);
-        gather(&mut self.material, order);
-        gather(&mut self.init_pos, order);
-        gather(&mut self.fixed, order);
-        gather(&mut self.group, order);
-        gather(&mut self.id, order);
-        self.alive = vec![true; order.len()];
+        permute_fields!(
+            pos, vel, acc, rho, drho, p, mass, h, stress, dstress, status, material, init_pos, fixed, group, id
+        );
+        self.alive.clear();
+        self.alive.resize(m, true);
         self.free.clear();
         self.generation += 1;
         Ok(())
@@ -609,10 +632,14 @@ mod tests {
         p.vel_mut()[4] = Vector::<D>::repeat(3.0);
         p.delete(2).unwrap();
         let id4 = p.id()[4];
+        let ids: Vec<u64> = [5, 4, 3, 1, 0].iter().map(|&i| p.id()[i]).collect();
+        let xs: Vec<Vector<D>> = [5, 4, 3, 1, 0].iter().map(|&i| p.pos()[i]).collect();
         let gen = p.generation();
         p.reorder(&[5, 4, 3, 1, 0]).unwrap();
         assert!(p.generation() != gen);
         assert_eq!((p.len(), p.n_alive()), (5, 5));
+        assert_eq!(p.id(), &ids[..], "every slot takes the one its order names (in-place cycles)");
+        assert_eq!(p.pos(), &xs[..]);
         assert_eq!(p.id()[1], id4);
         assert_eq!(p.vel()[1], Vector::<D>::repeat(3.0));
         assert_eq!(p.pos()[1], Vector::<D>::repeat(4.0));

@@ -36,23 +36,20 @@ pub struct CellList<const D: usize> {
     skin: f64,
     /// The kept candidate lists.
     verlet: Verlet<D>,
-    /// Live slots sorted by cell key.
-    sorted: Vec<usize>,
+    /// Live slots sorted by cell key (`u32`, as the neighbour table's slots).
+    sorted: Vec<u32>,
     /// Dense mode: start of each cell in `sorted` (length cells + 1). Empty in sparse mode.
-    dense_start: Vec<usize>,
+    dense_start: Vec<u32>,
     /// Sparse mode: occupied keys and their starts in `sorted`.
     sparse_keys: Vec<u64>,
-    sparse_start: Vec<usize>,
+    sparse_start: Vec<u32>,
     /// (key, slot) scratch, kept to avoid an allocation per search.
     pairs: Vec<(u64, usize)>,
-    /// Positions and smoothing lengths parallel to `sorted`.
-    sorted_pos: Vec<crate::dim::Vector<D>>,
-    sorted_h: Vec<f64>,
     /// Grid of cells one radius wide that [`NeighbourSearch::cell_order`] sorts by.
     order_grid: Option<Grid<D>>,
     /// That order (scratch of [`NeighbourSearch::cell_order`]) and its cells' starts.
     order: Vec<usize>,
-    order_start: Vec<usize>,
+    order_start: Vec<u32>,
 }
 
 impl<const D: usize> Default for CellList<D> {
@@ -192,8 +189,6 @@ impl<const D: usize> CellList<D> {
             sparse_keys: Vec::new(),
             sparse_start: Vec::new(),
             pairs: Vec::new(),
-            sorted_pos: Vec::new(),
-            sorted_h: Vec::new(),
             order_grid: None,
             order: Vec::new(),
             order_start: Vec::new(),
@@ -214,14 +209,14 @@ impl<const D: usize> CellList<D> {
     /// Slots (in `sorted`) of the cells with keys `lo..=hi`.
     fn keys_range(&self, lo: u64, hi: u64) -> std::ops::Range<usize> {
         if !self.dense_start.is_empty() {
-            self.dense_start[lo as usize]..self.dense_start[hi as usize + 1]
+            self.dense_start[lo as usize] as usize..self.dense_start[hi as usize + 1] as usize
         } else {
             let a = self.sparse_keys.partition_point(|&k| k < lo);
             let b = self.sparse_keys.partition_point(|&k| k <= hi);
             if a == b {
                 0..0
             } else {
-                self.sparse_start[a]..self.sparse_start[b]
+                self.sparse_start[a] as usize..self.sparse_start[b] as usize
             }
         }
     }
@@ -267,17 +262,35 @@ impl<const D: usize> CellList<D> {
     }
 }
 
+/// A slot index as a cell sort stores it: `u32` in the search's own lists (as the neighbour
+/// table's), `usize` in the order it hands the solver.
+trait Slot: Copy {
+    fn of(i: usize) -> Self;
+}
+
+impl Slot for u32 {
+    fn of(i: usize) -> Self {
+        i as u32
+    }
+}
+
+impl Slot for usize {
+    fn of(i: usize) -> Self {
+        i
+    }
+}
+
 /// Sorts the live slots by cell `key` (slots ascending within a cell) into `sorted` and tells
 /// whether it did so densely: a counting sort while the cells cost no more than a few words
 /// per particle (`start` then holds each cell's first entry, one entry more than cells), else
 /// a sort of (key, slot) pairs left in `pairs` (and `start` empty). Both give the order of a
 /// sort of the pairs; the counting sort without their 16 bytes per particle.
-fn sort_by_cell<const D: usize>(
+fn sort_by_cell<const D: usize, S: Slot>(
     particles: &Particles<D>,
     key: impl Fn(usize) -> u64,
     n_cells: u64,
-    sorted: &mut Vec<usize>,
-    start: &mut Vec<usize>,
+    sorted: &mut Vec<S>,
+    start: &mut Vec<u32>,
     pairs: &mut Vec<(u64, usize)>,
 ) -> bool {
     sorted.clear();
@@ -291,10 +304,10 @@ fn sort_by_cell<const D: usize>(
         for c in 0..n_cells {
             start[c + 1] += start[c];
         }
-        sorted.resize(particles.n_alive(), 0);
+        sorted.resize(particles.n_alive(), S::of(0));
         for i in particles.alive_indices() {
             let c = key(i) as usize;
-            sorted[start[c]] = i;
+            sorted[start[c] as usize] = S::of(i);
             start[c] += 1;
         }
         // Each start has moved on to the next cell's: back by one cell.
@@ -305,14 +318,16 @@ fn sort_by_cell<const D: usize>(
         pairs.clear();
         pairs.extend(particles.alive_indices().map(|i| (key(i), i)));
         pairs.par_sort_unstable();
-        sorted.extend(pairs.iter().map(|p| p.1));
+        sorted.extend(pairs.iter().map(|p| S::of(p.1)));
         false
     }
 }
 
 impl<const D: usize> CellList<D> {
     /// Sorts the live particles into cells at least `radius / REACH` wide over `lo..hi`, with
-    /// their positions (and smoothing lengths if `with_h`) in that order.
+    /// their slots in that order. The scans read positions through the slots rather than from
+    /// a copy in cell order: the solver keeps the store itself sorted by cells, so the reads
+    /// are nearly sequential, and a copy would cost 16–24 bytes per particle.
     fn sort_into_cells(
         &mut self,
         particles: &Particles<D>,
@@ -320,7 +335,6 @@ impl<const D: usize> CellList<D> {
         hi: [f64; D],
         radius: f64,
         periodic: &PeriodicBox<D>,
-        with_h: bool,
     ) -> Result<Grid<D>> {
         let grid = Self::build_grid(lo, hi, radius, REACH, periodic)?;
         let pos = particles.pos();
@@ -333,17 +347,10 @@ impl<const D: usize> CellList<D> {
             for (idx, &(key, _)) in self.pairs.iter().enumerate() {
                 if self.sparse_keys.last() != Some(&key) {
                     self.sparse_keys.push(key);
-                    self.sparse_start.push(idx);
+                    self.sparse_start.push(idx as u32);
                 }
             }
-            self.sparse_start.push(self.pairs.len());
-        }
-        self.sorted_pos.clear();
-        self.sorted_pos.extend(self.sorted.iter().map(|&j| pos[j]));
-        self.sorted_h.clear();
-        if with_h {
-            let h = particles.h();
-            self.sorted_h.extend(self.sorted.iter().map(|&j| h[j]));
+            self.sparse_start.push(self.pairs.len() as u32);
         }
         Ok(grid)
     }
@@ -388,15 +395,16 @@ impl<const D: usize> CellList<D> {
             cell[0] = a;
             let key = grid.key(&cell);
             let range = self.keys_range(key, key + (b - a));
-            // Smoothing lengths only where the pair rule reads them (no skin).
-            let hs = self.sorted_h.get(range.clone()).unwrap_or(&[]);
-            let (xs, slots) = (&self.sorted_pos[range.clone()], &self.sorted[range]);
-            for (k, (xj, &j)) in xs.iter().zip(slots).enumerate() {
-                let hj = hs.get(k).copied().unwrap_or(0.0);
-                let d = xi - xj;
+            for &j in &self.sorted[range] {
+                let ju = j as usize;
+                // The status test first: a wall's cells are mostly walls, which it never stores.
+                if ju == i || !stores_pair(si, status[ju]) {
+                    continue;
+                }
+                let d = xi - pos[ju];
                 let r2 = if wraps { periodic.min_image(d).norm_squared() } else { d.norm_squared() };
-                if accept(r2, hi, hj) && j != i && stores_pair(si, status[j]) {
-                    list.push(j as u32);
+                if accept(r2, hi, h[ju]) {
+                    list.push(j);
                 }
             }
         });
@@ -534,7 +542,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         let radius = self.widened(rc, periodic);
         if radius <= rc {
             self.verlet.built = false;
-            let grid = self.sort_into_cells(particles, lo, hi, rc, periodic, true)?;
+            let grid = self.sort_into_cells(particles, lo, hi, rc, periodic)?;
             let accept = |r2, hi, hj| within_support(r2, hi, hj, support);
             out.build(n, particles.generation(), |i, list| {
                 if alive[i] {
@@ -546,7 +554,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         if !self.keep_candidates(particles, rc, periodic, out) {
             self.verlet.built = false;
             // Candidates by distance alone: the smoothing lengths are not copied.
-            let grid = self.sort_into_cells(particles, lo, hi, radius, periodic, false)?;
+            let grid = self.sort_into_cells(particles, lo, hi, radius, periodic)?;
             let r2max = radius * radius;
             let accept = |r2, _, _| r2 < r2max;
             let token = NEXT_TOKEN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);

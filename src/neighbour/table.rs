@@ -27,7 +27,7 @@ pub struct NeighbourList {
     indices: Vec<u32>,
     /// First word of each row's neighbour mask in `masks` (one entry more than slots): bit `k`
     /// of the row's words marks entry `k` of the row.
-    mask_start: Vec<usize>,
+    mask_start: Vec<u32>,
     masks: Vec<u64>,
     generation: u64,
     /// The search whose candidates the rows hold (0: none).
@@ -162,7 +162,9 @@ impl NeighbourList {
     #[inline]
     pub fn of(&self, i: usize) -> Neighbours<'_> {
         let (row, words) = match (self.start.get(i), self.mask_start.get(i..i + 2)) {
-            (Some(&a), Some(w)) => (&self.indices[a..a + self.count[i] as usize], &self.masks[w[0]..w[1]]),
+            (Some(&a), Some(w)) => {
+                (&self.indices[a..a + self.count[i] as usize], &self.masks[w[0] as usize..w[1] as usize])
+            }
             _ => (&[][..], &[][..]),
         };
         Neighbours { row, words, word: 0, bits: words.first().copied().unwrap_or(0) }
@@ -213,7 +215,7 @@ impl NeighbourList {
 
     /// First word of each row's neighbour mask in [`masks`](Self::masks), with one entry more
     /// than slots.
-    pub fn mask_starts(&self) -> &[usize] {
+    pub fn mask_starts(&self) -> &[u32] {
         &self.mask_start
     }
 
@@ -232,7 +234,7 @@ impl NeighbourList {
     pub fn heap_bytes(&self) -> usize {
         self.start.capacity() * std::mem::size_of::<usize>()
             + (self.count.capacity() + self.room.capacity() + self.indices.capacity()) * 4
-            + self.mask_start.capacity() * std::mem::size_of::<usize>()
+            + self.mask_start.capacity() * 4
             + self.masks.capacity() * 8
     }
 
@@ -324,15 +326,16 @@ impl NeighbourList {
         let mut words = 0;
         self.mask_start.push(0);
         self.mask_start.extend(self.count.iter().map(|&c| {
-            words += (c as usize).div_ceil(64);
+            words += c.div_ceil(64);
             words
         }));
+        let words = words as usize;
         self.masks.clear();
         self.masks.resize(words, 0);
         let masks = RowsPtr(self.masks.as_mut_ptr());
         let (start, count, mask_start, indices) = (&self.start, &self.count, &self.mask_start, &self.indices);
         (0..n).into_par_iter().for_each(|i| {
-            let (w0, w1) = (mask_start[i], mask_start[i + 1]);
+            let (w0, w1) = (mask_start[i] as usize, mask_start[i + 1] as usize);
             // SAFETY: row i's words, which no other thread touches.
             let words = unsafe { masks.row(w0, w1 - w0) };
             let row = &indices[start[i]..start[i] + count[i] as usize];

@@ -97,6 +97,9 @@ pub struct Simulation<const D: usize, K: Kernel<D>> {
     tau: Vec<Tensor<D>>,
     /// `p/ρ²` of each particle at the last force evaluation.
     prs: Vec<f64>,
+    /// Range `r0` of each particle's wall repulsion at the last force evaluation (empty without
+    /// repulsion): a root per particle rather than per fluid–wall pair.
+    repulsion_range: Vec<f64>,
     /// Per-particle sums of the Shepard filter and of the summation density (scratch).
     wall_scratch: Vec<(f64, f64)>,
     /// The live walls and mothers, and their dummy pressure, density and velocity (scratch of
@@ -273,6 +276,7 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
             solid_seen: Vec::new(),
             tau: Vec::new(),
             prs: Vec::new(),
+            repulsion_range: Vec::new(),
             wall_scratch: Vec::new(),
             wall_slots: Vec::new(),
             wall_values: Vec::new(),

@@ -6,15 +6,39 @@
 use rayon::prelude::*;
 
 use super::{Simulation, WallContinuity, WallViscosity};
+use crate::boundary::PeriodicBox;
 use crate::dim::{Tensor, Vector};
 use crate::kernel::Kernel;
+use crate::neighbour::NeighbourList;
 use crate::status::LifeStatus;
 use crate::terms::adami_wall::FluidSums;
 use crate::terms::velocity_gradient::{correction_matrix, velocity_gradient, SolidOnly};
 use crate::terms::{
-    continuity, delta_sph, fluid_solid, hourglass, morris_viscosity, pressure, MatInfo, PairContext, PairGeometry,
-    WallRepulsion,
+    continuity, delta_sph, fluid_solid, hourglass, morris_viscosity, pressure, ArtificialViscosity, MatInfo,
+    PairContext, PairForce, PairGeometry, WallRepulsion,
 };
+
+/// Cuts the named fields of a [`FluidPass`] to the store's length `n`: one bounds check per
+/// neighbour then covers every field.
+macro_rules! cut {
+    ($pass:ident, $n:ident; $($field:ident),*) => {
+        let $n = $pass.pos.len();
+        $(let $field = &$pass.$field[..$n];)*
+    };
+}
+
+/// Calls a pass method monomorphised for a periodic box or none and a uniform `h` or none, so
+/// that its loop carries no test of either.
+macro_rules! specialised {
+    ($periodic:expr, $uniform:expr, $pass:ident . $method:ident ( $($arg:expr),* )) => {
+        match ($periodic, $uniform) {
+            (false, true) => $pass.$method::<false, true>($($arg),*),
+            (false, false) => $pass.$method::<false, false>($($arg),*),
+            (true, true) => $pass.$method::<true, true>($($arg),*),
+            (true, false) => $pass.$method::<true, false>($($arg),*),
+        }
+    };
+}
 
 impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
     /// Density rate (continuity + δ-SPH) and material-state rate from the half-step velocities at
@@ -35,8 +59,22 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let f = self.particles.fields();
         let (pos, vel, rho, mass, h, status, material, alive, state) =
             (&*f.pos, &*f.vel, &*f.rho, f.mass, f.h, f.status, f.material, f.alive, &*f.stress);
-        // Velocity seen by neighbours: walls and mothers keep their dummy velocity from the last
-        // force pass.
+        if !any_state {
+            let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
+            let uniform = uniform_h(h, materials.len());
+            let (h0, periodic) = (uniform.unwrap_or(0.0), pb.any());
+            f.drho.par_iter_mut().enumerate().for_each(|(i, dr)| {
+                *dr = if alive[i] && status[i].is_integrated() {
+                    specialised!(periodic, uniform.is_some(), fp.density_rate(i, h0, offset, delta, mirrored))
+                } else {
+                    0.0
+                };
+            });
+            f.dstress.par_iter_mut().for_each(|ds| *ds = Tensor::zeros());
+            return;
+        }
+        // Velocity seen by neighbours (read by the velocity gradient of a state): walls and
+        // mothers keep their dummy velocity from the last force pass.
         let seen = &mut self.vel_seen;
         seen.resize(n, Vector::zeros());
         seen.par_iter_mut().enumerate().for_each(|(i, s)| {
@@ -139,39 +177,39 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let (pos, vel, mass, h, status, material, alive, fixed, x0) =
             (&*f.pos, &*f.vel, f.mass, f.h, f.status, f.material, f.alive, f.fixed, f.init_pos);
 
-        // Equation of state for integrated particles; dying keep their frozen pressure.
-        f.p.par_iter_mut().zip(f.rho.par_iter()).enumerate().for_each(|(i, (pi, &ri))| {
-            if alive[i] && status[i].is_integrated() {
-                *pi = materials[material[i]].pressure(ri);
-            }
-        });
+        // Equation of state for integrated particles; dying keep their frozen pressure. In the
+        // same loop, p/ρ² once per particle rather than once per pair (walls' again below, after
+        // their extrapolation) and the velocity neighbours see (walls' below).
+        let seen = &mut self.vel_seen;
+        seen.resize(n, Vector::zeros());
+        let prs = &mut self.prs;
+        prs.resize(n, 0.0);
+        f.p.par_iter_mut().zip(prs.par_iter_mut()).zip(seen.par_iter_mut()).enumerate().for_each(
+            |(i, ((pi, q), s))| {
+                let ri = f.rho[i];
+                if alive[i] && status[i].is_integrated() {
+                    *pi = materials[material[i]].pressure(ri);
+                }
+                *q = *pi / (ri * ri);
+                *s = vel[i];
+            },
+        );
 
         // Wall dummy particles read only fluid neighbours: compute into scratch (one entry per
         // wall or mother, not per particle), then apply.
-        let seen = &mut self.vel_seen;
-        seen.resize(n, Vector::zeros());
-        seen.par_iter_mut().zip(vel.par_iter()).for_each(|(s, v)| *s = *v);
         let walls = &mut self.wall_slots;
         walls.clear();
         walls.extend((0..n).filter(|&i| alive[i] && status[i].is_wall_like()).map(|i| i as u32));
         let values = &mut self.wall_values;
         values.resize(walls.len(), (0.0, 0.0, Vector::zeros()));
+        let uniform = uniform_h(h, materials.len());
+        let (h0, periodic) = (uniform.unwrap_or(0.0), pb.any());
         {
             let (pr, rho) = (&*f.p, &*f.rho);
+            let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
             values.par_iter_mut().zip(walls.par_iter()).for_each(|(out, &i)| {
                 let i = i as usize;
-                let mut sums = FluidSums::new();
-                for j in nl.of(i) {
-                    let j = j as usize;
-                    // Fluid only: a solid beside the wall (an elastic wall ending on a rigid
-                    // one) carries its own stress, not the fluid pressure the wall mirrors.
-                    if !status[j].is_fluid_like() || mat[material[j]].has_state {
-                        continue;
-                    }
-                    let r = pb.min_image(pos[i] - pos[j]);
-                    let w = kernel.w(r.norm(), 0.5 * (h[i] + h[j]));
-                    sums.add(w, pr[j], rho[j], vel[j], r, g);
-                }
+                let sums = specialised!(periodic, uniform.is_some(), fp.wall_sums(i, h0, any_state, pr, g));
                 *out = match sums.pressure() {
                     Some(pw) => {
                         // Walls mirror the fluid velocity for no-slip; mothers continue the
@@ -185,15 +223,18 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         }
         for (&i, &(pw, rw, vw)) in walls.iter().zip(values.iter()) {
             let i = i as usize;
-            (f.p[i], f.rho[i], seen[i]) = (pw, rw, vw);
+            (f.p[i], f.rho[i], seen[i], prs[i]) = (pw, rw, vw, pw / (rw * rw));
         }
         let (pr, rho) = (&*f.p, &*f.rho);
-        let seen = &*seen;
-        // p/ρ² once per particle rather than once per pair.
-        let prs = &mut self.prs;
-        prs.resize(n, 0.0);
-        prs.par_iter_mut().enumerate().for_each(|(i, q)| *q = pr[i] / (rho[i] * rho[i]));
-        let prs = &*prs;
+        let (seen, prs) = (&*seen, &*prs);
+        let ranges = &mut self.repulsion_range;
+        if let Some(lj) = lj {
+            ranges.resize(n, 0.0);
+            ranges.par_iter_mut().enumerate().for_each(|(i, r0)| *r0 = lj.range::<D>(mass[i], rho[i]));
+        } else {
+            ranges.clear();
+        }
+        let ranges = &*ranges;
 
         // The velocity a solid shows the fluid (`fluid_solid`).
         let solid_seen = &mut self.solid_seen;
@@ -310,6 +351,18 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let defgrad = &*defgrad;
 
         // Momentum: the sum of the pair terms, plus the body force.
+        if !any_tau {
+            let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
+            let terms = FluidTerms { g, repulsion: lj, ranges, av, per_pair, user };
+            f.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
+                *acc = if alive[i] && status[i].is_integrated() && !fixed[i] {
+                    specialised!(periodic, uniform.is_some(), fp.acceleration(i, h0, &terms, seen, prs, pr))
+                } else {
+                    Vector::zeros()
+                };
+            });
+            return;
+        }
         f.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
             *acc = Vector::zeros();
             if !alive[i] || !status[i].is_integrated() || fixed[i] {
@@ -359,7 +412,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                         // that the pair force is equal and opposite.
                         let w = if fluid_j { i } else { j };
                         let c0 = if fluid_j { mjm.c0 } else { mi.c0 };
-                        let r0 = lj.range::<D>(mass[w], rho[w]);
+                        let r0 = ranges[w];
                         a += WallRepulsion::acceleration(&pg, r0, lj.strength_for(c0));
                     }
                 }
@@ -412,4 +465,186 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             *acc = a;
         });
     }
+}
+
+/// What the pair loops of a simulation without solids read, and what they may take as the same
+/// for every particle. Without solids every pair is fluid–fluid or fluid–boundary, so the loops
+/// below skip the solids' tests; with one material and one smoothing length they read neither
+/// `material[j]` nor `h[j]`, and the kernel's `1/h̄` and `(support·h̄)²` leave the loop. They do
+/// the same arithmetic in the same order as the general loops: the results are bitwise equal.
+struct FluidPass<'a, const D: usize, K> {
+    kernel: &'a K,
+    support: f64,
+    pb: PeriodicBox<D>,
+    nl: &'a NeighbourList,
+    mat: &'a [MatInfo],
+    pos: &'a [Vector<D>],
+    vel: &'a [Vector<D>],
+    rho: &'a [f64],
+    mass: &'a [f64],
+    h: &'a [f64],
+    status: &'a [LifeStatus],
+    material: &'a [usize],
+}
+
+/// The smoothing length every slot shares, if one material and one `h` cover the store.
+fn uniform_h(h: &[f64], materials: usize) -> Option<f64> {
+    let h0 = *h.first()?;
+    (materials == 1 && h.par_iter().all(|&x| x == h0)).then_some(h0)
+}
+
+impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
+    /// `dρ_i/dt` of a fluid particle: continuity and δ-SPH at the midpoint configuration.
+    #[inline(always)]
+    fn density_rate<const PERIODIC: bool, const UNIFORM: bool>(
+        &self,
+        i: usize,
+        h0: f64,
+        offset: f64,
+        delta: Option<f64>,
+        mirrored: bool,
+    ) -> f64 {
+        cut!(self, n; pos, vel, rho, mass, h, status, material);
+        let (xi, vi, ri, mi) = (pos[i], vel[i], rho[i], material[i]);
+        let hi = if UNIFORM { h0 } else { h[i] };
+        let c0 = self.mat[mi].c0;
+        let mut drho = 0.0;
+        for j in self.nl.of(i) {
+            let j = j as usize;
+            let sj = status[j];
+            if sj.is_marker() {
+                continue;
+            }
+            let mut r = xi - pos[j] + (vi - vel[j]) * offset;
+            if PERIODIC {
+                r = self.pb.min_image(r);
+            }
+            let hj = if UNIFORM { h0 } else { h[j] };
+            let Some(g) = PairGeometry::new(self.kernel, self.support, r, hi, hj) else {
+                continue;
+            };
+            let same = UNIFORM || material[j] == mi;
+            let v_ij = if mirrored && sj == LifeStatus::Wall { (vi - vel[j]) * 2.0 } else { vi - vel[j] };
+            let (mj, rj) = (mass[j], rho[j]);
+            drho += continuity::rate(&g, continuity::weight(same, ri, mj, rj), v_ij);
+            if let Some(delta) = delta {
+                if same && sj.is_fluid_like() {
+                    drho += delta_sph::rate(&g, delta, c0, ri, rj, mj);
+                }
+            }
+        }
+        drho
+    }
+
+    /// `dv_i/dt` of a fluid particle beside fluids and fixed boundaries: the pair terms of
+    /// [`Simulation::forces`] that apply without solids, in the same order, plus `g`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn acceleration<const PERIODIC: bool, const UNIFORM: bool>(
+        &self,
+        i: usize,
+        h0: f64,
+        terms: &FluidTerms<'_, D>,
+        seen: &[Vector<D>],
+        prs: &[f64],
+        pr: &[f64],
+    ) -> Vector<D> {
+        cut!(self, n; pos, vel, rho, mass, h, status, material);
+        let (seen, prs) = (&seen[..n], &prs[..n]);
+        let mi = &self.mat[material[i]];
+        let (ri, vi, prs_i) = (rho[i], seen[i], prs[i]);
+        let hi = if UNIFORM { h0 } else { h[i] };
+        let fluid_i = status[i].is_fluid_like();
+        let mut a = terms.g;
+        for j in self.nl.of(i) {
+            let j = j as usize;
+            let sj = status[j];
+            if sj.is_marker() {
+                continue;
+            }
+            let mut r = pos[i] - pos[j];
+            if PERIODIC {
+                r = self.pb.min_image(r);
+            }
+            let hj = if UNIFORM { h0 } else { h[j] };
+            let Some(pg) = PairGeometry::new(self.kernel, self.support, r, hi, hj) else {
+                continue;
+            };
+            let mjm = if UNIFORM { mi } else { &self.mat[material[j]] };
+            let (mj, rj) = (mass[j], rho[j]);
+            if let Some(lj) = terms.repulsion {
+                if sj == LifeStatus::Wall {
+                    a += WallRepulsion::acceleration(&pg, terms.ranges[j], lj.strength_for(mi.c0));
+                }
+            }
+            let v_ij =
+                if terms.per_pair && sj == LifeStatus::Wall && fluid_i { (vi - vel[j]) * 2.0 } else { vi - seen[j] };
+            a += pressure::pressure(&pg, mj, prs_i, prs[j]);
+            let mu_sum = morris_viscosity::pair_viscosity(mi.mu, mjm.mu, false, false);
+            if mu_sum > 0.0 {
+                a += morris_viscosity::acceleration(&pg, mj, mu_sum, ri, rj, v_ij);
+            }
+            if let Some(av) = terms.av {
+                a += av.acceleration(&pg, v_ij, 0.5 * (mi.c0 + mjm.c0), ri, rj, mj);
+            }
+            if !terms.user.is_empty() {
+                let ctx = PairContext {
+                    i,
+                    j,
+                    geometry: &pg,
+                    vel: seen,
+                    rho: self.rho,
+                    p: pr,
+                    mass: self.mass,
+                    status: self.status,
+                    material: self.material,
+                };
+                for t in terms.user {
+                    a += t.acceleration(&ctx);
+                }
+            }
+        }
+        a
+    }
+
+    /// The kernel-weighted fluid sums of wall or mother `i` (Adami et al. 2012).
+    #[inline(always)]
+    fn wall_sums<const PERIODIC: bool, const UNIFORM: bool>(
+        &self,
+        i: usize,
+        h0: f64,
+        solids: bool,
+        pr: &[f64],
+        g: Vector<D>,
+    ) -> FluidSums<D> {
+        cut!(self, n; pos, vel, rho, h, status, material);
+        let mut sums = FluidSums::new();
+        for j in self.nl.of(i) {
+            let j = j as usize;
+            // Fluid only: a solid beside the wall (an elastic wall ending on a rigid one)
+            // carries its own stress, not the fluid pressure the wall mirrors.
+            if !status[j].is_fluid_like() || (solids && self.mat[material[j]].has_state) {
+                continue;
+            }
+            let mut r = pos[i] - pos[j];
+            if PERIODIC {
+                r = self.pb.min_image(r);
+            }
+            let h = if UNIFORM { h0 } else { 0.5 * (h[i] + h[j]) };
+            let w = self.kernel.w(r.norm(), h);
+            sums.add(w, pr[j], rho[j], vel[j], r, g);
+        }
+        sums
+    }
+}
+
+/// The momentum terms of a pass without solids, and their settings.
+struct FluidTerms<'a, const D: usize> {
+    g: Vector<D>,
+    repulsion: Option<WallRepulsion>,
+    /// Each particle's repulsion range (empty without repulsion).
+    ranges: &'a [f64],
+    av: Option<ArtificialViscosity>,
+    per_pair: bool,
+    user: &'a [Box<dyn PairForce<D>>],
 }
