@@ -247,7 +247,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         {
             return Err(error(path, "neighbour lists do not fit the particles"));
         }
-        if state.vel_seen.len() != n {
+        // Empty where the run keeps no copy (no solids: the walls' dummy velocities live in the
+        // velocity array during the force pass only).
+        if !state.vel_seen.is_empty() && state.vel_seen.len() != n {
             return Err(error(path, format!("{} dummy velocities for {n} slots", state.vel_seen.len())));
         }
         if state.boundaries.len() != self.boundaries.len() {

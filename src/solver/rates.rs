@@ -27,11 +27,11 @@ macro_rules! cut {
     };
 }
 
-/// Calls a pass method monomorphised for a periodic box or none and a uniform `h` or none, so
-/// that its loop carries no test of either.
+/// Calls a pass method monomorphised for a periodic box or none and for one material or
+/// several, so that its loop carries no test of either.
 macro_rules! specialised {
-    ($periodic:expr, $uniform:expr, $pass:ident . $method:ident ( $($arg:expr),* )) => {
-        match ($periodic, $uniform) {
+    ($periodic:expr, $one_material:expr, $pass:ident . $method:ident ( $($arg:expr),* )) => {
+        match ($periodic, $one_material) {
             (false, true) => $pass.$method::<false, true>($($arg),*),
             (false, false) => $pass.$method::<false, false>($($arg),*),
             (true, true) => $pass.$method::<true, true>($($arg),*),
@@ -61,11 +61,10 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             (&*f.pos, &*f.vel, &*f.rho, f.mass, f.h, f.status, f.material, f.alive, &*f.stress);
         if !any_state {
             let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
-            let uniform = uniform_h(h, materials.len());
-            let (h0, periodic) = (uniform.unwrap_or(0.0), pb.any());
+            let (one_material, periodic) = (materials.len() == 1, pb.any());
             f.drho.par_iter_mut().enumerate().for_each(|(i, dr)| {
                 *dr = if alive[i] && status[i].is_integrated() {
-                    specialised!(periodic, uniform.is_some(), fp.density_rate(i, h0, offset, delta, mirrored))
+                    specialised!(periodic, one_material, fp.density_rate(i, offset, delta, mirrored))
                 } else {
                     0.0
                 };
@@ -177,23 +176,36 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let (pos, vel, mass, h, status, material, alive, fixed, x0) =
             (&*f.pos, &*f.vel, f.mass, f.h, f.status, f.material, f.alive, f.fixed, f.init_pos);
 
+        // Without solids and with the dummy velocity used for every pair, the walls' dummy
+        // velocity stands in their velocity's place for the momentum pass (their own is kept
+        // beside and put back after it), so the pairs read one velocity array, not a copy of it.
+        let in_place = !any_tau && !per_pair;
+
         // Equation of state for integrated particles; dying keep their frozen pressure. In the
         // same loop, p/ρ² once per particle rather than once per pair (walls' again below, after
         // their extrapolation) and the velocity neighbours see (walls' below).
         let seen = &mut self.vel_seen;
-        seen.resize(n, Vector::zeros());
         let prs = &mut self.prs;
         prs.resize(n, 0.0);
-        f.p.par_iter_mut().zip(prs.par_iter_mut()).zip(seen.par_iter_mut()).enumerate().for_each(
-            |(i, ((pi, q), s))| {
-                let ri = f.rho[i];
-                if alive[i] && status[i].is_integrated() {
-                    *pi = materials[material[i]].pressure(ri);
-                }
-                *q = *pi / (ri * ri);
-                *s = vel[i];
-            },
-        );
+        let eos = |i: usize, pi: &mut f64, q: &mut f64| {
+            let ri = f.rho[i];
+            if alive[i] && status[i].is_integrated() {
+                *pi = materials[material[i]].pressure(ri);
+            }
+            *q = *pi / (ri * ri);
+        };
+        if in_place {
+            seen.clear();
+            f.p.par_iter_mut().zip(prs.par_iter_mut()).enumerate().for_each(|(i, (pi, q))| eos(i, pi, q));
+        } else {
+            seen.resize(n, Vector::zeros());
+            f.p.par_iter_mut().zip(prs.par_iter_mut()).zip(seen.par_iter_mut()).enumerate().for_each(
+                |(i, ((pi, q), s))| {
+                    eos(i, pi, q);
+                    *s = vel[i];
+                },
+            );
+        }
 
         // Wall dummy particles read only fluid neighbours: compute into scratch (one entry per
         // wall or mother, not per particle), then apply.
@@ -202,14 +214,13 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         walls.extend((0..n).filter(|&i| alive[i] && status[i].is_wall_like()).map(|i| i as u32));
         let values = &mut self.wall_values;
         values.resize(walls.len(), (0.0, 0.0, Vector::zeros()));
-        let uniform = uniform_h(h, materials.len());
-        let (h0, periodic) = (uniform.unwrap_or(0.0), pb.any());
+        let (one_material, periodic) = (materials.len() == 1, pb.any());
         {
             let (pr, rho) = (&*f.p, &*f.rho);
             let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
             values.par_iter_mut().zip(walls.par_iter()).for_each(|(out, &i)| {
                 let i = i as usize;
-                let sums = specialised!(periodic, uniform.is_some(), fp.wall_sums(i, h0, any_state, pr, g));
+                let sums = specialised!(periodic, one_material, fp.wall_sums(i, any_state, pr, g));
                 *out = match sums.pressure() {
                     Some(pw) => {
                         // Walls mirror the fluid velocity for no-slip; mothers continue the
@@ -221,20 +232,35 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 };
             });
         }
+        if in_place {
+            for (&i, (pw, rw, vw)) in walls.iter().zip(values.iter_mut()) {
+                let i = i as usize;
+                (f.p[i], f.rho[i], prs[i]) = (*pw, *rw, *pw / (*rw * *rw));
+                std::mem::swap(&mut f.vel[i], vw);
+            }
+            let (pr, rho, vel, prs) = (&*f.p, &*f.rho, &*f.vel, &*prs);
+            let ranges = repulsion_ranges::<D>(&mut self.repulsion_range, lj, mass, rho);
+            let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
+            let terms = FluidTerms { g, repulsion: lj, ranges, av, per_pair, user };
+            f.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
+                *acc = if alive[i] && status[i].is_integrated() && !fixed[i] {
+                    specialised!(periodic, one_material, fp.acceleration(i, &terms, vel, prs, pr))
+                } else {
+                    Vector::zeros()
+                };
+            });
+            for (&i, (_, _, own)) in walls.iter().zip(values.iter()) {
+                f.vel[i as usize] = *own;
+            }
+            return;
+        }
         for (&i, &(pw, rw, vw)) in walls.iter().zip(values.iter()) {
             let i = i as usize;
             (f.p[i], f.rho[i], seen[i], prs[i]) = (pw, rw, vw, pw / (rw * rw));
         }
         let (pr, rho) = (&*f.p, &*f.rho);
         let (seen, prs) = (&*seen, &*prs);
-        let ranges = &mut self.repulsion_range;
-        if let Some(lj) = lj {
-            ranges.resize(n, 0.0);
-            ranges.par_iter_mut().enumerate().for_each(|(i, r0)| *r0 = lj.range::<D>(mass[i], rho[i]));
-        } else {
-            ranges.clear();
-        }
-        let ranges = &*ranges;
+        let ranges = repulsion_ranges::<D>(&mut self.repulsion_range, lj, mass, rho);
 
         // The velocity a solid shows the fluid (`fluid_solid`).
         let solid_seen = &mut self.solid_seen;
@@ -356,7 +382,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             let terms = FluidTerms { g, repulsion: lj, ranges, av, per_pair, user };
             f.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
                 *acc = if alive[i] && status[i].is_integrated() && !fixed[i] {
-                    specialised!(periodic, uniform.is_some(), fp.acceleration(i, h0, &terms, seen, prs, pr))
+                    specialised!(periodic, one_material, fp.acceleration(i, &terms, seen, prs, pr))
                 } else {
                     Vector::zeros()
                 };
@@ -467,11 +493,11 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
     }
 }
 
-/// What the pair loops of a simulation without solids read, and what they may take as the same
-/// for every particle. Without solids every pair is fluid–fluid or fluid–boundary, so the loops
-/// below skip the solids' tests; with one material and one smoothing length they read neither
-/// `material[j]` nor `h[j]`, and the kernel's `1/h̄` and `(support·h̄)²` leave the loop. They do
-/// the same arithmetic in the same order as the general loops: the results are bitwise equal.
+/// What the pair loops of a simulation without solids read. Without solids every pair is
+/// fluid–fluid or fluid–boundary, so the loops below skip the solids' tests; with one material
+/// they do not read `material[j]`, and where a neighbour shares the row's `h` the kernel's `1/h̄`
+/// and cut-off leave the loop ([`pair_geometry`]). They do the same arithmetic in the same order
+/// as the general loops: the results are bitwise equal.
 struct FluidPass<'a, const D: usize, K> {
     kernel: &'a K,
     support: f64,
@@ -487,26 +513,37 @@ struct FluidPass<'a, const D: usize, K> {
     material: &'a [usize],
 }
 
-/// The smoothing length every slot shares, if one material and one `h` cover the store.
-fn uniform_h(h: &[f64], materials: usize) -> Option<f64> {
-    let h0 = *h.first()?;
-    (materials == 1 && h.par_iter().all(|&x| x == h0)).then_some(h0)
+/// [`PairGeometry::new`], with the row's own `h_i` where the neighbour shares it: `h̄ = h_i`
+/// exactly then, and everything the kernel derives from it (`1/h̄`, the cut-off) is the same
+/// for the whole row and leaves the loop; rows of mixed `h` (mothers, killers) pay per pair.
+#[inline(always)]
+fn pair_geometry<const D: usize, K: Kernel<D>>(
+    kernel: &K,
+    support: f64,
+    r: Vector<D>,
+    hi: f64,
+    hj: f64,
+) -> Option<PairGeometry<D>> {
+    if hj == hi {
+        PairGeometry::new(kernel, support, r, hi, hi)
+    } else {
+        PairGeometry::new(kernel, support, r, hi, hj)
+    }
 }
 
 impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
     /// `dρ_i/dt` of a fluid particle: continuity and δ-SPH at the midpoint configuration.
     #[inline(always)]
-    fn density_rate<const PERIODIC: bool, const UNIFORM: bool>(
+    fn density_rate<const PERIODIC: bool, const ONE_MATERIAL: bool>(
         &self,
         i: usize,
-        h0: f64,
         offset: f64,
         delta: Option<f64>,
         mirrored: bool,
     ) -> f64 {
         cut!(self, n; pos, vel, rho, mass, h, status, material);
         let (xi, vi, ri, mi) = (pos[i], vel[i], rho[i], material[i]);
-        let hi = if UNIFORM { h0 } else { h[i] };
+        let hi = h[i];
         let c0 = self.mat[mi].c0;
         let mut drho = 0.0;
         for j in self.nl.of(i) {
@@ -519,11 +556,10 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
             if PERIODIC {
                 r = self.pb.min_image(r);
             }
-            let hj = if UNIFORM { h0 } else { h[j] };
-            let Some(g) = PairGeometry::new(self.kernel, self.support, r, hi, hj) else {
+            let Some(g) = pair_geometry(self.kernel, self.support, r, hi, h[j]) else {
                 continue;
             };
-            let same = UNIFORM || material[j] == mi;
+            let same = ONE_MATERIAL || material[j] == mi;
             let v_ij = if mirrored && sj == LifeStatus::Wall { (vi - vel[j]) * 2.0 } else { vi - vel[j] };
             let (mj, rj) = (mass[j], rho[j]);
             drho += continuity::rate(&g, continuity::weight(same, ri, mj, rj), v_ij);
@@ -540,10 +576,9 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
     /// [`Simulation::forces`] that apply without solids, in the same order, plus `g`.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn acceleration<const PERIODIC: bool, const UNIFORM: bool>(
+    fn acceleration<const PERIODIC: bool, const ONE_MATERIAL: bool>(
         &self,
         i: usize,
-        h0: f64,
         terms: &FluidTerms<'_, D>,
         seen: &[Vector<D>],
         prs: &[f64],
@@ -553,7 +588,7 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
         let (seen, prs) = (&seen[..n], &prs[..n]);
         let mi = &self.mat[material[i]];
         let (ri, vi, prs_i) = (rho[i], seen[i], prs[i]);
-        let hi = if UNIFORM { h0 } else { h[i] };
+        let hi = h[i];
         let fluid_i = status[i].is_fluid_like();
         let mut a = terms.g;
         for j in self.nl.of(i) {
@@ -566,11 +601,10 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
             if PERIODIC {
                 r = self.pb.min_image(r);
             }
-            let hj = if UNIFORM { h0 } else { h[j] };
-            let Some(pg) = PairGeometry::new(self.kernel, self.support, r, hi, hj) else {
+            let Some(pg) = pair_geometry(self.kernel, self.support, r, hi, h[j]) else {
                 continue;
             };
-            let mjm = if UNIFORM { mi } else { &self.mat[material[j]] };
+            let mjm = if ONE_MATERIAL { mi } else { &self.mat[material[j]] };
             let (mj, rj) = (mass[j], rho[j]);
             if let Some(lj) = terms.repulsion {
                 if sj == LifeStatus::Wall {
@@ -609,10 +643,9 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
 
     /// The kernel-weighted fluid sums of wall or mother `i` (Adami et al. 2012).
     #[inline(always)]
-    fn wall_sums<const PERIODIC: bool, const UNIFORM: bool>(
+    fn wall_sums<const PERIODIC: bool, const ONE_MATERIAL: bool>(
         &self,
         i: usize,
-        h0: f64,
         solids: bool,
         pr: &[f64],
         g: Vector<D>,
@@ -630,7 +663,8 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
             if PERIODIC {
                 r = self.pb.min_image(r);
             }
-            let h = if UNIFORM { h0 } else { 0.5 * (h[i] + h[j]) };
+            // As `pair_geometry`: the row's own `h` where the neighbour shares it.
+            let h = if h[j] == h[i] { h[i] } else { 0.5 * (h[i] + h[j]) };
             let w = self.kernel.w(r.norm(), h);
             sums.add(w, pr[j], rho[j], vel[j], r, g);
         }
@@ -647,4 +681,19 @@ struct FluidTerms<'a, const D: usize> {
     av: Option<ArtificialViscosity>,
     per_pair: bool,
     user: &'a [Box<dyn PairForce<D>>],
+}
+
+/// Each particle's wall repulsion range `r0` (none without repulsion).
+fn repulsion_ranges<'a, const D: usize>(
+    out: &'a mut Vec<f64>,
+    lj: Option<WallRepulsion>,
+    mass: &[f64],
+    rho: &[f64],
+) -> &'a [f64] {
+    out.clear();
+    if let Some(lj) = lj {
+        out.resize(mass.len(), 0.0);
+        out.par_iter_mut().enumerate().for_each(|(i, r0)| *r0 = lj.range::<D>(mass[i], rho[i]));
+    }
+    out
 }
