@@ -543,33 +543,11 @@ impl<const D: usize> Particles<D> {
         let m = order.len();
         let source = |k: usize| if k < m { order[k] } else { dead[k - m] };
         let mut pass = 1u8;
-        let mut permute = |v: &mut dyn FnMut(usize, usize), len: usize| {
-            if len == 0 {
-                return;
-            }
-            pass += 1;
-            for k in 0..len {
-                if mark[k] == pass {
-                    continue;
-                }
-                // Slot j takes what its source held: swap along the cycle through k.
-                let mut j = k;
-                loop {
-                    mark[j] = pass;
-                    let src = source(j);
-                    if src == k {
-                        break;
-                    }
-                    v(j, src);
-                    j = src;
-                }
-            }
-        };
         macro_rules! permute_fields {
             ($($field:ident),*) => {
                 $(
-                    let len = self.$field.len();
-                    permute(&mut |a, b| self.$field.swap(a, b), len);
+                    pass += 1;
+                    permute(&mut self.$field, &source, &mut mark, pass);
                     self.$field.truncate(m);
                 )*
             };
@@ -592,6 +570,26 @@ impl<const D: usize> Particles<D> {
     /// Largest smoothing length among live particles (0 if none).
     pub fn max_h(&self) -> f64 {
         self.alive_indices().map(|i| self.h[i]).fold(0.0, f64::max)
+    }
+}
+
+/// Applies the permutation `source` (slot `k` takes what slot `source(k)` held) to `v` in place,
+/// swapping along each cycle; `mark` records the slots done in this `pass`.
+fn permute<T>(v: &mut [T], source: &impl Fn(usize) -> usize, mark: &mut [u8], pass: u8) {
+    for k in 0..v.len() {
+        if mark[k] == pass {
+            continue;
+        }
+        let mut j = k;
+        loop {
+            mark[j] = pass;
+            let src = source(j);
+            if src == k {
+                break;
+            }
+            v.swap(j, src);
+            j = src;
+        }
     }
 }
 

@@ -558,11 +558,19 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
             let r2max = radius * radius;
             let accept = |r2, _, _| r2 < r2max;
             let token = NEXT_TOKEN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            out.build_candidates(n, particles.generation(), token, |i, list, counting| {
-                if alive[i] {
-                    self.scan_row(&grid, particles, periodic, i, list, &accept, !counting);
-                }
-            });
+            let status = particles.status();
+            out.build_candidates(
+                n,
+                particles.generation(),
+                token,
+                |i, list, counting| {
+                    if alive[i] {
+                        self.scan_row(&grid, particles, periodic, i, list, &accept, !counting);
+                    }
+                },
+                // The distance test is symmetric and fixed boundary pairs are never stored.
+                |i| alive[i] && is_fixed_boundary(status[i]),
+            );
             let v = &mut self.verlet;
             v.reference.clear();
             v.reference.extend_from_slice(particles.pos());

@@ -244,24 +244,89 @@ impl NeighbourList {
     /// size the table, once to fill it), so that the table is as large as its rows and nothing
     /// is allocated once its capacity has been reached.
     pub fn build(&mut self, n: usize, generation: u64, row: impl Fn(usize, &mut Vec<u32>) + Sync) {
-        self.build_rows(n, generation, 0, |i, out, _| row(i, out));
+        self.build_rows(n, generation, 0, |i, out, _| row(i, out), |_| 0);
         self.mark_all();
     }
 
     /// As [`build`](Self::build), marked as the candidates of search `owner` (no neighbour marked
     /// until [`mark`](Self::mark)); `row`'s third argument says that only the row's length is
     /// wanted (it need not be sorted).
+    ///
+    /// The rows of the slots for which `transposed` holds are not asked of `row`: they are the
+    /// transpose of the others (slot `i` lies in row `j` exactly when `j` lies in row `i`, which
+    /// `row` must then guarantee, and no such row holds another such slot). Fixed boundary
+    /// particles are these: their rows hold only the moving particles around them, and
+    /// scanning their cells, mostly other walls, was most of a build where walls are most of the
+    /// particles.
     pub(crate) fn build_candidates(
         &mut self,
         n: usize,
         generation: u64,
         owner: u64,
         row: impl Fn(usize, &mut Vec<u32>, bool) + Sync,
+        transposed: impl Fn(usize) -> bool + Sync,
     ) {
-        self.build_rows(n, generation, owner, row);
+        self.build_rows(
+            n,
+            generation,
+            owner,
+            |i, out, counting| {
+                if !transposed(i) {
+                    row(i, out, counting)
+                }
+            },
+            |r| r.iter().filter(|&&j| transposed(j as usize)).count(),
+        );
+        // Each transposed row's length, then its place after all the others, then its entries:
+        // the rows are read in slot order, so each transposed row comes out sorted.
+        let (start, count, indices) = (&self.start, &mut self.count, &self.indices);
+        for i in 0..n {
+            if transposed(i) {
+                continue;
+            }
+            let (a, len) = (start[i], count[i] as usize);
+            for &j in &indices[a..a + len] {
+                if transposed(j as usize) {
+                    count[j as usize] += 1;
+                }
+            }
+        }
+        let mut total = self.indices.len();
+        for i in 0..n {
+            if transposed(i) {
+                self.start[i] = total;
+                total += self.count[i] as usize;
+                self.room[i] = 0;
+            }
+        }
+        self.indices.resize(total, 0);
+        for i in 0..n {
+            if transposed(i) {
+                continue;
+            }
+            let (a, len) = (self.start[i], self.count[i] as usize);
+            for k in a..a + len {
+                let j = self.indices[k] as usize;
+                if transposed(j) {
+                    let at = self.start[j] + self.room[j] as usize;
+                    self.indices[at] = i as u32;
+                    self.room[j] += 1;
+                }
+            }
+        }
     }
 
-    fn build_rows(&mut self, n: usize, generation: u64, owner: u64, row: impl Fn(usize, &mut Vec<u32>, bool) + Sync) {
+    /// Builds the rows; `extra(row)` is room to keep after them for each row's sake (the
+    /// transposed rows of [`build_candidates`](Self::build_candidates)), so that the table is
+    /// allocated once at its final size.
+    fn build_rows(
+        &mut self,
+        n: usize,
+        generation: u64,
+        owner: u64,
+        row: impl Fn(usize, &mut Vec<u32>, bool) + Sync,
+        extra: impl Fn(&[u32]) -> usize + Sync,
+    ) {
         (self.generation, self.owner) = (generation, owner);
         let run = |i: usize, counting: bool, f: &mut dyn FnMut(&[u32])| {
             ROW.with_borrow_mut(|buf| {
@@ -272,7 +337,19 @@ impl NeighbourList {
         };
         self.count.clear();
         self.count.resize(n, 0);
-        self.count.par_iter_mut().enumerate().for_each(|(i, c)| run(i, true, &mut |r| *c = r.len() as u32));
+        let extra: usize = self
+            .count
+            .par_iter_mut()
+            .enumerate()
+            .map(|(i, c)| {
+                let mut more = 0;
+                run(i, true, &mut |r| {
+                    *c = r.len() as u32;
+                    more = extra(r);
+                });
+                more
+            })
+            .sum();
         // Every thread's buffer gets room beyond the longest row, so that later builds allocate
         // nothing whichever thread work stealing hands a long row to (and the broadcast, which
         // allocates, runs only when the rows outgrow that room).
@@ -296,6 +373,11 @@ impl NeighbourList {
             total - c as usize
         }));
         self.indices.clear();
+        if self.indices.capacity() < total + extra {
+            // Dropped first: growing in place would copy the old rows, and hold both, for
+            // nothing.
+            self.indices = Vec::with_capacity(total + extra);
+        }
         self.indices.resize(total, 0);
         let rows = RowsPtr(self.indices.as_mut_ptr());
         let (start, count) = (&self.start, &self.count);
