@@ -128,6 +128,9 @@ pub struct Womersley {
     omega: f64,
     k0: f64,
     harmonics: Vec<Complex<f64>>,
+    /// Per harmonic, its argument scale and the shape function's wall value (`J0(Λ)` or
+    /// `cosh s`): the same for every point, and half the cost of a profile value if recomputed.
+    scales: Vec<(Complex<f64>, Complex<f64>)>,
 }
 
 impl Womersley {
@@ -151,7 +154,7 @@ impl Womersley {
             check_finite(&format!("k[{n}].re"), kn.re)?;
             check_finite(&format!("k[{n}].im"), kn.im)?;
         }
-        Ok(Self { geometry, nu, omega, k0, harmonics: k })
+        Ok(Self { geometry, nu, omega, k0, harmonics: k, scales: Vec::new() }.with_scales())
     }
 
     /// From the flow-rate Fourier series `Q(t) = Q0 + Re Σ_n Q_n e^{i n ω t}` (volume flow for a
@@ -172,7 +175,21 @@ impl Womersley {
         let unit_q0 = w.mean_flow(1.0);
         w.k0 = q0 / unit_q0;
         w.harmonics = q.iter().enumerate().map(|(n, qn)| qn / w.flow_factor(n + 1)).collect();
-        Ok(w)
+        Ok(w.with_scales())
+    }
+
+    fn with_scales(mut self) -> Self {
+        self.scales = (1..=self.harmonics.len())
+            .map(|n| {
+                let z = self.arg(n);
+                let wall = match self.geometry {
+                    WomersleyGeometry::Pipe { .. } => bessel_j0_j1(z).0,
+                    WomersleyGeometry::Channel { .. } => z.cosh(),
+                };
+                (z, wall)
+            })
+            .collect();
+        self
     }
 
     /// Womersley number α = L √(ω/ν), L the radius or half-width.
@@ -227,13 +244,12 @@ impl Womersley {
             WomersleyGeometry::Pipe { .. } => self.k0 * l * l / (4.0 * self.nu) * (1.0 - x * x),
             WomersleyGeometry::Channel { .. } => self.k0 * l * l / (2.0 * self.nu) * (1.0 - x * x),
         };
-        for (k, kn) in self.harmonics.iter().enumerate() {
+        for (k, (kn, &(z, wall))) in self.harmonics.iter().zip(&self.scales).enumerate() {
             let n = k + 1;
-            let z = self.arg(n);
             let iw = Complex::new(0.0, self.omega * n as f64);
             let shape = match self.geometry {
-                WomersleyGeometry::Pipe { .. } => Complex::new(1.0, 0.0) - bessel_j0_j1(z * x).0 / bessel_j0_j1(z).0,
-                WomersleyGeometry::Channel { .. } => Complex::new(1.0, 0.0) - (z * x).cosh() / z.cosh(),
+                WomersleyGeometry::Pipe { .. } => Complex::new(1.0, 0.0) - bessel_j0_j1(z * x).0 / wall,
+                WomersleyGeometry::Channel { .. } => Complex::new(1.0, 0.0) - (z * x).cosh() / wall,
             };
             u += (kn / iw * shape * Complex::from_polar(1.0, self.omega * n as f64 * t)).re;
         }
