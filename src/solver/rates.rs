@@ -242,13 +242,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             let ranges = repulsion_ranges::<D>(&mut self.repulsion_range, lj, mass, rho);
             let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
             let terms = FluidTerms { g, repulsion: lj, ranges, av, per_pair, user };
-            f.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
-                *acc = if alive[i] && status[i].is_integrated() && !fixed[i] {
-                    specialised!(periodic, one_material, fp.acceleration(i, &terms, vel, prs, pr))
-                } else {
-                    Vector::zeros()
-                };
-            });
+            fp.accelerations(f.acc, one_material, alive, fixed, &terms, vel, prs, pr);
             for (&i, (_, _, own)) in walls.iter().zip(values.iter()) {
                 f.vel[i as usize] = *own;
             }
@@ -380,13 +374,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         if !any_tau {
             let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
             let terms = FluidTerms { g, repulsion: lj, ranges, av, per_pair, user };
-            f.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
-                *acc = if alive[i] && status[i].is_integrated() && !fixed[i] {
-                    specialised!(periodic, one_material, fp.acceleration(i, &terms, seen, prs, pr))
-                } else {
-                    Vector::zeros()
-                };
-            });
+            fp.accelerations(f.acc, one_material, alive, fixed, &terms, seen, prs, pr);
             return;
         }
         f.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
@@ -574,7 +562,6 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
 
     /// `dv_i/dt` of a fluid particle beside fluids and fixed boundaries: the pair terms of
     /// [`Simulation::forces`] that apply without solids, in the same order, plus `g`.
-    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn acceleration<const PERIODIC: bool, const ONE_MATERIAL: bool>(
         &self,
@@ -639,6 +626,30 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
             }
         }
         a
+    }
+
+    /// Every particle's acceleration: [`acceleration`](Self::acceleration) for the live,
+    /// integrated, free ones, zero for the others.
+    #[allow(clippy::too_many_arguments)]
+    fn accelerations(
+        &self,
+        acc: &mut [Vector<D>],
+        one_material: bool,
+        alive: &[bool],
+        fixed: &[bool],
+        terms: &FluidTerms<'_, D>,
+        seen: &[Vector<D>],
+        prs: &[f64],
+        pr: &[f64],
+    ) {
+        let periodic = self.pb.any();
+        acc.par_iter_mut().enumerate().for_each(|(i, a)| {
+            *a = if alive[i] && self.status[i].is_integrated() && !fixed[i] {
+                specialised!(periodic, one_material, self.acceleration(i, terms, seen, prs, pr))
+            } else {
+                Vector::zeros()
+            };
+        });
     }
 
     /// The kernel-weighted fluid sums of wall or mother `i` (Adami et al. 2012).
