@@ -516,7 +516,8 @@ impl<const D: usize> Particles<D> {
 
     /// Rebuilds the store with the live particles in the order `order` (slots of live particles,
     /// each exactly once), dropping dead slots. Used to sort particles by cell for memory locality.
-    pub fn reorder(&mut self, order: &[usize]) -> Result<()> {
+    /// Slots are `u32`, as in the neighbour table.
+    pub fn reorder(&mut self, order: &[u32]) -> Result<()> {
         if order.len() != self.n_alive() {
             return Err(SphError::InvalidParameter {
                 name: "order".into(),
@@ -528,6 +529,7 @@ impl<const D: usize> Particles<D> {
         // of each field's permutation below.
         let mut mark = vec![0u8; self.len()];
         for &i in order {
+            let i = i as usize;
             if !self.is_alive(i) || mark[i] != 0 {
                 return Err(SphError::InvalidParticle {
                     index: i,
@@ -541,7 +543,7 @@ impl<const D: usize> Particles<D> {
         // gathering into new arrays instead would hold a second copy of the largest field.
         let dead: Vec<usize> = (0..self.len()).filter(|&i| mark[i] == 0).collect();
         let m = order.len();
-        let source = |k: usize| if k < m { order[k] } else { dead[k - m] };
+        let source = |k: usize| if k < m { order[k] as usize } else { dead[k - m] };
         let mut pass = 1u8;
         macro_rules! permute_fields {
             ($($field:ident),*) => {

@@ -208,7 +208,7 @@ fn kept_lists_follow_motion<const D: usize>(pb: PeriodicBox<D>, label: &str) {
             p.status_mut()[i] = if p.status()[i] == LifeStatus::Wall { LifeStatus::Adult } else { LifeStatus::Wall };
         }
         if step % 25 == 24 {
-            let mut order: Vec<usize> = p.alive_indices().collect();
+            let mut order: Vec<u32> = p.alive_indices().map(|i| i as u32).collect();
             order.reverse();
             p.reorder(&order).unwrap();
         }

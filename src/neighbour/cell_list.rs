@@ -48,7 +48,7 @@ pub struct CellList<const D: usize> {
     /// Grid of cells one radius wide that [`NeighbourSearch::cell_order`] sorts by.
     order_grid: Option<Grid<D>>,
     /// That order (scratch of [`NeighbourSearch::cell_order`]) and its cells' starts.
-    order: Vec<usize>,
+    order: Vec<u32>,
     order_start: Vec<u32>,
 }
 
@@ -68,7 +68,9 @@ struct Verlet<const D: usize> {
     built: bool,
     /// Marks the table that holds these candidates ([`NeighbourList`]'s owner).
     token: u64,
-    reference: Vec<crate::dim::Vector<D>>,
+    /// Reference positions in single precision (8 bytes per particle less in 2D, 12 in 3D): the
+    /// rounding is added to each displacement ([`displacement`]).
+    reference: Vec<[f32; D]>,
     /// What each slot held at the last search, to find the slots spawned, deleted or turned into
     /// (or out of) fixed boundary particles since.
     slots: Vec<SlotTag>,
@@ -262,22 +264,23 @@ impl<const D: usize> CellList<D> {
     }
 }
 
-/// A slot index as a cell sort stores it: `u32` in the search's own lists (as the neighbour
-/// table's), `usize` in the order it hands the solver.
-trait Slot: Copy {
-    fn of(i: usize) -> Self;
+/// A reference position in single precision.
+fn single<const D: usize>(x: &crate::dim::Vector<D>) -> [f32; D] {
+    std::array::from_fn(|k| x[k] as f32)
 }
 
-impl Slot for u32 {
-    fn of(i: usize) -> Self {
-        i as u32
-    }
+/// A single-precision reference position, back in double.
+fn double<const D: usize>(r: &[f32; D]) -> crate::dim::Vector<D> {
+    crate::dim::Vector::<D>::from_fn(|k, _| f64::from(r[k]))
 }
 
-impl Slot for usize {
-    fn of(i: usize) -> Self {
-        i
-    }
+/// How far a particle at `x` may have moved since its reference position `r` was taken: the
+/// distance between them plus what rounding the reference to single precision can have hidden
+/// (half a unit in the last place: below `|r| 2⁻²³`, and the subnormals' absolute error). An
+/// overflowed reference gives an infinite distance, and the lists are rebuilt.
+fn displacement<const D: usize>(periodic: &PeriodicBox<D>, x: &crate::dim::Vector<D>, r: &[f32; D]) -> f64 {
+    let r = double(r);
+    periodic.min_image(x - r).norm() + r.norm() * f64::from(f32::EPSILON) + 1e-40
 }
 
 /// Sorts the live slots by cell `key` (slots ascending within a cell) into `sorted` and tells
@@ -285,11 +288,11 @@ impl Slot for usize {
 /// per particle (`start` then holds each cell's first entry, one entry more than cells), else
 /// a sort of (key, slot) pairs left in `pairs` (and `start` empty). Both give the order of a
 /// sort of the pairs; the counting sort without their 16 bytes per particle.
-fn sort_by_cell<const D: usize, S: Slot>(
+fn sort_by_cell<const D: usize>(
     particles: &Particles<D>,
     key: impl Fn(usize) -> u64,
     n_cells: u64,
-    sorted: &mut Vec<S>,
+    sorted: &mut Vec<u32>,
     start: &mut Vec<u32>,
     pairs: &mut Vec<(u64, usize)>,
 ) -> bool {
@@ -304,10 +307,10 @@ fn sort_by_cell<const D: usize, S: Slot>(
         for c in 0..n_cells {
             start[c + 1] += start[c];
         }
-        sorted.resize(particles.n_alive(), S::of(0));
+        sorted.resize(particles.n_alive(), 0);
         for i in particles.alive_indices() {
             let c = key(i) as usize;
-            sorted[start[c] as usize] = S::of(i);
+            sorted[start[c] as usize] = i as u32;
             start[c] += 1;
         }
         // Each start has moved on to the next cell's: back by one cell.
@@ -318,7 +321,7 @@ fn sort_by_cell<const D: usize, S: Slot>(
         pairs.clear();
         pairs.extend(particles.alive_indices().map(|i| (key(i), i)));
         pairs.par_sort_unstable();
-        sorted.extend(pairs.iter().map(|p| S::of(p.1)));
+        sorted.extend(pairs.iter().map(|p| p.1 as u32));
         false
     }
 }
@@ -448,13 +451,19 @@ impl<const D: usize> CellList<D> {
         let (pos, alive, status) = (particles.pos(), particles.alive(), particles.status());
         let mut changed = std::mem::take(&mut v.changed);
         changed.clear();
-        changed.extend((0..n).filter(|&i| v.slots.get(i).is_none_or(|was| *was != SlotTag::of(particles, i))));
+        // One past the limit is enough to refuse: a scratch of every slot (the first search finds
+        // them all changed) would be kept for the run.
+        changed.extend(
+            (0..n)
+                .filter(|&i| v.slots.get(i).is_none_or(|was| *was != SlotTag::of(particles, i)))
+                .take(MAX_UPDATES + 1),
+        );
         if changed.len() > MAX_UPDATES {
             v.changed = changed;
             return false;
         }
         out.resize(n);
-        v.reference.resize(n, crate::dim::Vector::<D>::zeros());
+        v.reference.resize(n, [0.0; D]);
         v.slots.resize(n, SlotTag::DEAD);
         // What a changed slot held leaves the rows it was a candidate in.
         for &r in &changed {
@@ -471,7 +480,7 @@ impl<const D: usize> CellList<D> {
         // symmetric.
         for &a in &changed {
             if alive[a] {
-                v.reference[a] = pos[a];
+                v.reference[a] = single(&pos[a]);
             }
         }
         let r2max = v.radius * v.radius;
@@ -486,7 +495,7 @@ impl<const D: usize> CellList<D> {
                 j != a
                     && alive[j]
                     && stores_pair(status[a], status[j])
-                    && periodic.min_image(reference[a] - reference[j]).norm_squared() < r2max
+                    && periodic.min_image(double(&reference[a]) - double(&reference[j])).norm_squared() < r2max
             }));
             let found: &[usize] = found;
             v.row.clear();
@@ -504,13 +513,12 @@ impl<const D: usize> CellList<D> {
         // so it is still farther apart than `rc` while each particle has moved less than half of
         // `radius - rc` (with a margin for rounding).
         let reference = &v.reference;
-        let d2 = (0..n)
+        let d = (0..n)
             .into_par_iter()
             .filter(|&i| alive[i])
-            .map(|i| periodic.min_image(pos[i] - reference[i]).norm_squared())
+            .map(|i| displacement(periodic, &pos[i], &reference[i]))
             .reduce(|| 0.0, f64::max);
-        let allowed = 0.5 * (v.radius - rc) * (1.0 - 1e-9);
-        d2 < allowed * allowed
+        d < 0.5 * (v.radius - rc) * (1.0 - 1e-9)
     }
 }
 
@@ -573,7 +581,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
             );
             let v = &mut self.verlet;
             v.reference.clear();
-            v.reference.extend_from_slice(particles.pos());
+            v.reference.extend(particles.pos().iter().map(single));
             v.slots.clear();
             v.slots.extend((0..n).map(|i| SlotTag::of(particles, i)));
             (v.built, v.token, v.radius, v.periodic, v.builds) = (true, token, radius, Some(*periodic), v.builds + 1);
@@ -589,12 +597,43 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         Ok(())
     }
 
-    fn cell_order(&mut self, particles: &Particles<D>) -> Option<&[usize]> {
+    fn cell_order(&mut self, particles: &Particles<D>) -> Option<&[u32]> {
         let grid = self.order_grid.as_ref()?;
         let pos = particles.pos();
         let n_cells: u64 = grid.dims.iter().product();
         let key = |i: usize| grid.key(&grid.coords(&pos[i]));
         sort_by_cell(particles, key, n_cells, &mut self.order, &mut self.order_start, &mut self.pairs);
         Some(&self.order)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dim::Vector;
+
+    /// The single-precision reference never hides motion: the displacement it gives bounds the
+    /// true distance from the double-precision position it was taken at, far from the origin
+    /// (where rounding is largest) and near it.
+    #[test]
+    fn displacement_bounds_the_rounding_of_the_reference() {
+        let pb = PeriodicBox::<3>::none();
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for scale in [1e-30, 1e-3, 1.0, 1e3, 1e7] {
+            for _ in 0..1000 {
+                let taken = Vector::<3>::from_fn(|_, _| scale * next());
+                let now = taken + Vector::<3>::from_fn(|_, _| 1e-9 * scale * next());
+                let r = single(&taken);
+                assert!(displacement(&pb, &now, &r) >= (now - taken).norm());
+            }
+        }
+        let huge = Vector::<3>::repeat(1e39);
+        assert_eq!(displacement(&pb, &huge, &single(&huge)), f64::INFINITY);
     }
 }

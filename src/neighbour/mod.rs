@@ -61,7 +61,7 @@ pub trait NeighbourSearch<const D: usize>: Send + Sync {
     /// Live slots of `particles` (as they are at the last search) in the order of the cells of
     /// that search, if the method has cells; the solver uses it to sort the particle store for
     /// memory locality.
-    fn cell_order(&mut self, _particles: &Particles<D>) -> Option<&[usize]> {
+    fn cell_order(&mut self, _particles: &Particles<D>) -> Option<&[u32]> {
         None
     }
 }
