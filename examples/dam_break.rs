@@ -27,8 +27,8 @@ use clap::Parser;
 use sphkit::geometry::lattice;
 use sphkit::output::VtkSeries;
 use sphkit::{
-    ArtificialViscosity, Kernel, LifeStatus, Material, ParticleInit, Particles, Simulation, SimulationBuilder,
-    SolverParams, Vector,
+    ArtificialViscosity, DensityDiffusion, Kernel, LifeStatus, Material, ParticleInit, Particles, Simulation,
+    SimulationBuilder, SolverParams, Vector,
 };
 use sphkit_kernels::WendlandC2;
 use sphkit_materials::NewtonianFluid;
@@ -98,13 +98,12 @@ fn build<const D: usize>(dx: f64) -> sphkit::Result<Simulation<D, WendlandC2>> {
     let particles = Particles::from_inits(water.chain(walls))?;
     let mut g = Vector::<D>::zeros();
     g[1] = -G;
-    let params = SolverParams {
-        body_force: g,
-        artificial_viscosity: Some(ArtificialViscosity { alpha: 0.02, beta: 0.0 }),
-        density_diffusion: Some(0.1),
-        ..Default::default()
-    };
-    SimulationBuilder::new(particles, WendlandC2).material(fluid).params(params).build()
+    SimulationBuilder::new(particles, WendlandC2)
+        .material(fluid)
+        .params(SolverParams { body_force: g, ..Default::default() })
+        .term(ArtificialViscosity { alpha: 0.02, beta: 0.0 })
+        .term(DensityDiffusion { delta: 0.1 })
+        .build()
 }
 
 fn run<const D: usize>(args: &Args) -> sphkit::Result<bool> {

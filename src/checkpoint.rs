@@ -24,7 +24,8 @@ pub(crate) const MAGIC: &[u8; 8] = b"SPHKITCK";
 /// Version 2: the body's length and CRC-32 after the header, the set-up's fingerprint.
 /// Version 3: the neighbour lists as one table (offsets + indices); a store may carry no
 /// stresses.
-pub(crate) const VERSION: u32 = 3;
+/// Version 4: the optional terms beside the solver parameters ([`crate::Terms`]).
+pub(crate) const VERSION: u32 = 4;
 
 /// CRC-32 (IEEE) of `bytes`: detects every single-bit flip and every burst of up to 32 bits.
 pub(crate) fn crc32(bytes: &[u8]) -> u32 {

@@ -8,7 +8,8 @@ use std::f64::consts::PI;
 
 use sphkit::geometry::lattice;
 use sphkit::{
-    ArtificialViscosity, Kernel, ParticleInit, Particles, Simulation, SimulationBuilder, SolverParams, Vector,
+    ArtificialViscosity, DensityDiffusion, Kernel, ParticleInit, Particles, Simulation, SimulationBuilder,
+    SolverParams, Terms, Vector,
 };
 use sphkit_boundaries::Periodic;
 use sphkit_kernels::QuinticSpline;
@@ -16,7 +17,7 @@ use sphkit_materials::NewtonianFluid;
 
 const EPS: f64 = 1e-3;
 
-fn build<const D: usize>(n: [usize; 3], tait: bool, params: SolverParams<D>) -> Simulation<D, QuinticSpline> {
+fn build<const D: usize>(n: [usize; 3], tait: bool, terms: Terms) -> Simulation<D, QuinticSpline> {
     let dx = 1.0 / n[0] as f64;
     let mut hi = Vector::<D>::repeat(n[1] as f64 * dx);
     hi[0] = 1.0;
@@ -32,7 +33,8 @@ fn build<const D: usize>(n: [usize; 3], tait: bool, params: SolverParams<D>) -> 
             NewtonianFluid::new(1.0, 1.0, 0.0).unwrap()
         })
         .boundary(Periodic::all(Vector::<D>::zeros(), hi).unwrap())
-        .params(SolverParams { cfl: 0.2, ..params })
+        .params(SolverParams { cfl: 0.2, ..Default::default() })
+        .terms(terms)
         .build()
         .unwrap()
 }
@@ -50,7 +52,7 @@ fn amplitude<const D: usize, K: Kernel<D>>(sim: &Simulation<D, K>) -> f64 {
 }
 
 fn check<const D: usize>(n: [usize; 3], tait: bool) {
-    let mut sim = build::<D>(n, tait, SolverParams::default());
+    let mut sim = build::<D>(n, tait, Terms::default());
     // Half a period: the density pattern inverts; a full period: it returns.
     sim.run_until(0.5).unwrap();
     let half = amplitude(&sim);
@@ -86,17 +88,14 @@ fn standing_wave_1d_tait() {
 /// about exp(−ν k² t) − 1 ≈ 0.5 % in one period; δ-SPH diffuses density at a rate ∝ δ h c0.
 #[test]
 fn artificial_viscosity_and_density_diffusion_damp_the_wave() {
-    let run = |params: SolverParams<1>| {
-        let mut sim = build::<1>([100, 1, 1], false, params);
+    let run = |terms: Terms| {
+        let mut sim = build::<1>([100, 1, 1], false, terms);
         sim.run_until(1.0).unwrap();
         amplitude(&sim)
     };
-    let plain = run(SolverParams::default());
-    let av = run(SolverParams {
-        artificial_viscosity: Some(ArtificialViscosity { alpha: 0.1, beta: 0.0 }),
-        ..Default::default()
-    });
-    let delta = run(SolverParams { density_diffusion: Some(0.1), ..Default::default() });
+    let plain = run(Terms::default());
+    let av = run(Terms::default().with(ArtificialViscosity { alpha: 0.1, beta: 0.0 }));
+    let delta = run(Terms::default().with(DensityDiffusion { delta: 0.1 }));
     println!("after one period: plain {plain:.4}, artificial viscosity {av:.4}, δ-SPH {delta:.4}");
     assert!(av < plain - 0.002, "artificial viscosity does not damp: {av} vs {plain}");
     assert!(delta < plain - 0.005, "δ-SPH does not damp: {delta} vs {plain}");

@@ -14,8 +14,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use sphkit::geometry::lattice;
 use sphkit::{
-    ArtificialViscosity, LifeStatus, Material, ParticleInit, Particles, Simulation, SimulationBuilder, SolverParams,
-    Vector,
+    ArtificialViscosity, DensityDiffusion, LifeStatus, Material, ParticleInit, Particles, Simulation,
+    SimulationBuilder, SolverParams, Vector,
 };
 use sphkit_kernels::WendlandC2;
 use sphkit_materials::NewtonianFluid;
@@ -58,16 +58,12 @@ fn dam_break(sort_every: u64) -> Simulation<2, WendlandC2> {
             inits.push(ParticleInit::new(x, rho0 * dx * dx, rho0, 1.3 * dx).with_status(LifeStatus::Wall));
         }
     }
-    let params = SolverParams {
-        body_force: Vector::<2>::new(0.0, -g),
-        artificial_viscosity: Some(ArtificialViscosity { alpha: 0.02, beta: 0.0 }),
-        density_diffusion: Some(0.1),
-        sort_every,
-        ..Default::default()
-    };
+    let params = SolverParams { body_force: Vector::<2>::new(0.0, -g), sort_every, ..Default::default() };
     SimulationBuilder::new(Particles::from_inits(inits).unwrap(), WendlandC2)
         .material(fluid)
         .params(params)
+        .term(ArtificialViscosity { alpha: 0.02, beta: 0.0 })
+        .term(DensityDiffusion { delta: 0.1 })
         .build()
         .unwrap()
 }

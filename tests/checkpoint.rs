@@ -118,6 +118,12 @@ fn checkpoint_of_another_set_up_is_refused() {
     let mut other = step::build(&cfg2).unwrap();
     let e = other.restore_checkpoint::<()>(&path).unwrap_err();
     assert!(matches!(&e, SphError::Checkpoint { reason, .. } if reason.contains("solver parameters")), "{e}");
+    // An optional term with another parameter (the shifting's anti-clumping term).
+    let mut cfg3 = step::Config::new(100.0);
+    cfg3.shifting.r = 0.2;
+    let mut other = step::build(&cfg3).unwrap();
+    let e = other.restore_checkpoint::<()>(&path).unwrap_err();
+    assert!(matches!(&e, SphError::Checkpoint { reason, .. } if reason.contains("optional terms")), "{e}");
     // Another dimension.
     let (mut vessel, _, _) = carotid::build(&carotid::Config::new()).unwrap();
     let e = vessel.restore_checkpoint::<()>(&path).unwrap_err();

@@ -2,7 +2,10 @@
 //! with a diagnostic naming the step and the particle.
 
 use sphkit::geometry::lattice;
-use sphkit::{LifeStatus, ParticleInit, Particles, SimulationBuilder, SolverParams, SphError, Vector};
+use sphkit::{
+    ArtificialViscosity, DensityDiffusion, LifeStatus, ParticleInit, ParticleShifting, Particles, SimulationBuilder,
+    SolverParams, SphError, Terms, Vector,
+};
 use sphkit_boundaries::Periodic;
 use sphkit_kernels::CubicSpline;
 use sphkit_materials::NewtonianFluid;
@@ -77,12 +80,28 @@ fn bad_solver_parameters_are_named() {
         (SolverParams { cfl: f64::NAN, ..Default::default() }, "cfl"),
         (SolverParams { cfl: 0.0, ..Default::default() }, "cfl"),
         (SolverParams { body_force: Vector::<2>::new(0.0, f64::NAN), ..Default::default() }, "body_force[1]"),
-        (SolverParams { density_diffusion: Some(-0.1), ..Default::default() }, "density_diffusion"),
         (SolverParams { density_band: (1.5, 0.5), ..Default::default() }, "density_band.1"),
     ] {
         let e = SimulationBuilder::new(Particles::from_inits(block(4)).unwrap(), CubicSpline)
             .material(fluid())
             .params(params)
+            .build()
+            .err()
+            .unwrap();
+        assert!(matches!(&e, SphError::InvalidParameter { name: n, .. } if n == name), "{name}: {e}");
+    }
+}
+
+#[test]
+fn bad_term_parameters_are_named() {
+    for (terms, name) in [
+        (Terms::default().with(DensityDiffusion { delta: -0.1 }), "density_diffusion.delta"),
+        (Terms::default().with(ArtificialViscosity { alpha: f64::NAN, beta: 0.0 }), "artificial_viscosity.alpha"),
+        (Terms::none().with(ParticleShifting { max_shift: 0.0, ..Default::default() }), "particle_shifting.max_shift"),
+    ] {
+        let e = SimulationBuilder::new(Particles::from_inits(block(4)).unwrap(), CubicSpline)
+            .material(fluid())
+            .terms(terms)
             .build()
             .err()
             .unwrap();

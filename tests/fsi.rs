@@ -83,10 +83,8 @@ fn lone_free_wall_particle_stays_put() {
         .material(NewtonianFluid::new(rho_f, c0, 0.01).unwrap().with_background_pressure(p_b).unwrap())
         .material(JaumannElastic::new(rho_s, youngs, nu).unwrap())
         .boundary(periodic.unwrap())
-        .params(SolverParams {
-            wall_repulsion: Some(WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(1.0), cutoff: 1.0 }),
-            ..Default::default()
-        })
+        .params(SolverParams::default())
+        .term(WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(1.0), cutoff: 1.0 })
         .build()
         .unwrap();
     // 400 P-wave transits of a spacing: about 1600 steps.

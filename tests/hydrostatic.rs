@@ -45,11 +45,8 @@ fn column<const D: usize>() -> (f64, f64) {
     gv[up] = -g;
     let mut builder = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
         .material(fluid)
-        .params(SolverParams {
-            body_force: gv,
-            artificial_viscosity: Some(ArtificialViscosity { alpha: 0.05, beta: 0.0 }),
-            ..Default::default()
-        });
+        .params(SolverParams { body_force: gv, ..Default::default() })
+        .term(ArtificialViscosity { alpha: 0.05, beta: 0.0 });
     if D > 1 {
         let mut axes = [true; D];
         axes[up] = false;

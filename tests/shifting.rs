@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 
 use sphkit::geometry::lattice;
-use sphkit::{ParticleInit, ParticleShifting, Particles, SimulationBuilder, SolverParams, Vector};
+use sphkit::{ParticleInit, ParticleShifting, Particles, SimulationBuilder, Vector};
 use sphkit_boundaries::Periodic;
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::NewtonianFluid;
@@ -31,7 +31,7 @@ fn velocity_misfit(correct_velocity: bool) -> (f64, f64) {
     let mut sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
         .material(NewtonianFluid::new(1.0, 10.0, 0.0).unwrap())
         .boundary(Periodic::all(Vector::<2>::zeros(), Vector::<2>::new(1.0, 1.0)).unwrap())
-        .params(SolverParams { particle_shifting: Some(shifting), ..Default::default() })
+        .term(shifting)
         .build()
         .unwrap();
     let p = sim.particles();

@@ -7,7 +7,7 @@
 
 use sphkit::geometry::lattice;
 use sphkit::{
-    LifeStatus, ParticleInit, ParticleShifting, Particles, Simulation, SimulationBuilder, SolverParams, Vector,
+    DensityDiffusion, LifeStatus, ParticleInit, ParticleShifting, Particles, Simulation, SimulationBuilder, Vector,
 };
 use sphkit_kernels::WendlandC2;
 use sphkit_materials::NewtonianFluid;
@@ -31,14 +31,10 @@ fn cavity() -> Simulation<2, WendlandC2> {
                 .with_velocity(Vector::<2>::new(if lid { U } else { 0.0 }, 0.0))
         }
     });
-    let params = SolverParams {
-        density_diffusion: Some(0.1),
-        particle_shifting: Some(ParticleShifting::default()),
-        ..Default::default()
-    };
     SimulationBuilder::new(Particles::from_inits(inits).unwrap(), WendlandC2)
         .material(NewtonianFluid::new(1.0, 10.0 * U, U / 100.0).unwrap())
-        .params(params)
+        .term(DensityDiffusion { delta: 0.1 })
+        .term(ParticleShifting::default())
         .build()
         .unwrap()
 }

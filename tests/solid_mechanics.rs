@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 use sphkit::geometry::lattice;
 use sphkit::{
     ArtificialStress, HourglassControl, Kernel, ParticleInit, Particles, Simulation, SimulationBuilder, SolverParams,
-    Tensor, Vector,
+    Tensor, Terms, Vector,
 };
 use sphkit_boundaries::Periodic;
 use sphkit_kernels::CubicSpline;
@@ -139,10 +139,11 @@ fn free_body_energy<const D: usize>(correct: bool, hourglass: Option<f64>, perio
         .collect();
     let mut sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline)
         .material(m)
-        .params(SolverParams {
-            gradient_correction: correct,
-            hourglass_control: hourglass.map(|alpha| HourglassControl { alpha }),
-            ..Default::default()
+        .params(SolverParams { gradient_correction: correct, ..Default::default() })
+        .terms({
+            let mut t = Terms::default();
+            t.set(hourglass.map(|alpha| HourglassControl { alpha }));
+            t
         })
         .build()
         .unwrap();
@@ -223,11 +224,12 @@ fn tension_lattice<const D: usize>(artificial_stress: bool, hourglass: bool) -> 
     let mut sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline)
         .material(m)
         .boundary(Periodic::all(Vector::<D>::zeros(), hi).unwrap())
-        .params(SolverParams {
-            artificial_stress: artificial_stress.then(ArtificialStress::default),
-            hourglass_control: hourglass.then_some(HourglassControl { alpha: 5.0 }),
-            density_band: (0.5, 1.5),
-            ..Default::default()
+        .params(SolverParams { density_band: (0.5, 1.5), ..Default::default() })
+        .terms({
+            let mut t = Terms::default();
+            t.set(artificial_stress.then(ArtificialStress::default));
+            t.set(hourglass.then_some(HourglassControl { alpha: 5.0 }));
+            t
         })
         .build()
         .unwrap();
@@ -295,11 +297,8 @@ fn hourglass_response<const D: usize>(zigzag: f64) -> (f64, f64) {
         .collect();
     let sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline)
         .material(m)
-        .params(SolverParams {
-            gradient_correction: true,
-            hourglass_control: Some(HourglassControl { alpha: 5.0 }),
-            ..Default::default()
-        })
+        .params(SolverParams { gradient_correction: true, ..Default::default() })
+        .term(HourglassControl { alpha: 5.0 })
         .build()
         .unwrap();
     let p = sim.particles();

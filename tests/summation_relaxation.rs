@@ -57,14 +57,12 @@ fn channel(summation: bool, relaxation: f64) -> Simulation<2, QuinticSpline> {
             inits.push(ParticleInit::new(x, DX * DX, 1.0, DX).with_velocity(Vector::<2>::new(poiseuille(x[1]), 0.0)));
         }
     }
+    let terms = sphkit::Terms::default()
+        .with(sphkit::WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(1.5 * 1.5), cutoff: 1.0 })
+        .with(sphkit::DensityDiffusion { delta: 0.1 })
+        .with(sphkit::ParticleShifting { r: 0.0, ..Default::default() });
     let params = SolverParams {
         body_force: Vector::<2>::new(2.0 * NU * U_MAX, 0.0),
-        wall_repulsion: Some(sphkit::WallRepulsion {
-            strength: sphkit::RepulsionStrength::Absolute(1.5 * 1.5),
-            cutoff: 1.0,
-        }),
-        density_diffusion: Some(0.1),
-        particle_shifting: Some(sphkit::ParticleShifting { r: 0.0, ..Default::default() }),
         summation_density: summation,
         summation_relaxation: relaxation,
         ..Default::default()
@@ -73,6 +71,7 @@ fn channel(summation: bool, relaxation: f64) -> Simulation<2, QuinticSpline> {
         .material(NewtonianFluid::new(1.0, 15.0, NU).unwrap())
         .boundary(Periodic::along(0, 0.0, nx as f64 * DX).unwrap())
         .params(params)
+        .terms(terms)
         .build()
         .unwrap()
 }

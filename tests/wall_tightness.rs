@@ -28,7 +28,8 @@
 use sphkit::geometry::lattice;
 use sphkit::nalgebra::Rotation2;
 use sphkit::{
-    LifeStatus, ParticleInit, Particles, Simulation, SimulationBuilder, SolverParams, Vector, WallContinuity,
+    LifeStatus, ParticleInit, Particles, Simulation, SimulationBuilder, SolverParams, Terms, Vector, WallContinuity,
+    WallRepulsion,
 };
 use sphkit_boundaries::{profiles, Inlet, Lifecycle, LifecycleStats, Outlet};
 use sphkit_kernels::QuinticSpline;
@@ -125,7 +126,7 @@ impl Vessel {
     }
 
     /// Walls, mothers, new-borns and killers, all in the unturned frame.
-    fn build(&self, params: SolverParams<2>) -> (Simulation<2, QuinticSpline>, Arc<Mutex<LifecycleStats>>) {
+    fn build(&self, (params, terms): Method) -> (Simulation<2, QuinticSpline>, Arc<Mutex<LifecycleStats>>) {
         let (h, m) = (DX, DX * DX);
         let h_m = Lifecycle::<2>::mother_h_for_spacing(DX, DX, 3.0);
         let rot = Rotation2::new(self.angle);
@@ -183,6 +184,7 @@ impl Vessel {
             .material(NewtonianFluid::new(1.0, 10.0, 0.1).unwrap())
             .boundary(lc)
             .params(params)
+            .terms(terms)
             .build()
             .unwrap();
         (sim, stats)
@@ -197,8 +199,8 @@ fn inlet_profile(p: &Port) -> profiles::VelocityFn<2> {
 /// fluid particles more than a quarter spacing past the wall surface, the farthest any fluid
 /// particle more than 1.5 spacings from the inlet and outlet sections got past it (in
 /// spacings; negative: it never reached it), and the fluid count at the end.
-fn leaks(v: &Vessel, params: SolverParams<2>) -> (usize, f64, usize) {
-    let (mut sim, _stats) = v.build(params);
+fn leaks(v: &Vessel, method: Method) -> (usize, f64, usize) {
+    let (mut sim, _stats) = v.build(method);
     let back = Rotation2::new(-v.angle);
     let (mut worst, mut deepest) = (0usize, f64::NEG_INFINITY);
     let mut k = 0;
@@ -265,11 +267,13 @@ fn straight(angle: f64, name: &'static str) -> Vessel {
     }
 }
 
+/// The solver parameters and the optional terms of a run.
+type Method = (SolverParams<2>, Terms);
+
 /// The defaults, and the mirrored wall continuity in place of their wall repulsion.
-fn both() -> [SolverParams<2>; 2] {
-    let mirrored =
-        SolverParams { wall_continuity: WallContinuity::Mirrored, wall_repulsion: None, ..Default::default() };
-    [SolverParams::default(), mirrored]
+fn both() -> [Method; 2] {
+    let mirrored = SolverParams { wall_continuity: WallContinuity::Mirrored, ..Default::default() };
+    [(SolverParams::default(), Terms::default()), (mirrored, Terms::default().without::<WallRepulsion>())]
 }
 
 #[test]

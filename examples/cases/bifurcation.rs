@@ -118,14 +118,8 @@ pub fn build(n_across: usize, outflow: Outflow) -> Result<(Simulation<2, Quintic
             inits.push(ParticleInit::new(x, m, rho0, h).with_status(LifeStatus::Wall));
         }
     }
-    let mut params = SolverParams {
-        wall_repulsion: Some(sphkit::WallRepulsion {
-            strength: sphkit::RepulsionStrength::Absolute(U_MAX * U_MAX),
-            cutoff: 1.0,
-        }),
-        ..Default::default()
-    };
-    params.sort_every = 25;
+    let params = SolverParams { sort_every: 25, ..Default::default() };
+    let repulsion = sphkit::WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(U_MAX * U_MAX), cutoff: 1.0 };
     let fluid = NewtonianFluid::new(rho0, C0, rho0 * NU)?;
     let (boundary, stats): (Box<dyn sphkit::Boundary<2>>, Stats) = match outflow {
         Outflow::Lifecycle => {
@@ -173,6 +167,7 @@ pub fn build(n_across: usize, outflow: Outflow) -> Result<(Simulation<2, Quintic
                 .boundary(Periodic::along(0, xmin, xmax)?)
                 .boundary(lc)
                 .params(params)
+                .term(repulsion)
                 .build()?;
             return Ok((sim, s));
         }
@@ -181,6 +176,7 @@ pub fn build(n_across: usize, outflow: Outflow) -> Result<(Simulation<2, Quintic
         .material(fluid)
         .boxed_boundary(boundary)
         .params(params)
+        .term(repulsion)
         .build()?;
     Ok((sim, stats))
 }

@@ -602,18 +602,12 @@ pub fn build_in(
     } else {
         1.0
     };
-    let params = SolverParams {
-        wall_repulsion: Some(sphkit::WallRepulsion {
-            strength: sphkit::RepulsionStrength::Absolute(PEAK * PEAK),
-            cutoff: 1.0,
-        }),
-        shepard_every: (20.0 * speeds).round() as u64,
-        ..Default::default()
-    };
+    let params = SolverParams { shepard_every: (20.0 * speeds).round() as u64, ..Default::default() };
     let mut builder = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
         .material(NewtonianFluid::new(RHO, C0, MU)?)
         .boundary(lc)
-        .params(params);
+        .params(params)
+        .term(sphkit::WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(PEAK * PEAK), cutoff: 1.0 });
     if cfg.elastic_wall {
         builder = builder.material(JaumannElastic::new(WALL_RHO, WALL_E, WALL_NU)?.with_damping(cfg.wall_damping)?);
     }

@@ -197,13 +197,8 @@ pub fn build_with(cfg: &Config, strategy: Strategy, flow: &Flow) -> Result<(Simu
     let mut stats = Stats::None;
     // A Lennard-Jones wall force (strength U²) stops the slow creep of fluid into the walls at the
     // inlet corners, where births disturb the pressure field.
-    let mut params = SolverParams {
-        wall_repulsion: Some(sphkit::WallRepulsion {
-            strength: sphkit::RepulsionStrength::Absolute(U_MAX * U_MAX),
-            cutoff: 1.0,
-        }),
-        ..Default::default()
-    };
+    let mut params = SolverParams::default();
+    let repulsion = sphkit::WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(U_MAX * U_MAX), cutoff: 1.0 };
     match strategy {
         Strategy::Periodic => {
             params.body_force = cfg.dir() * (8.0 * flow.nu * U_MAX / (W * W));
@@ -256,7 +251,8 @@ pub fn build_with(cfg: &Config, strategy: Strategy, flow: &Flow) -> Result<(Simu
     }
     let mut builder = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
         .material(NewtonianFluid::new(rho0, flow.c0, rho0 * flow.nu)?.with_background_pressure(flow.background)?)
-        .params(params);
+        .params(params)
+        .term(repulsion);
     if let Some(b) = builder_boundary {
         builder = builder.boxed_boundary(b);
     }

@@ -12,7 +12,7 @@
 use sphkit::geometry::lattice;
 use sphkit::{
     ArtificialViscosity, LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams,
-    Vector, WallRepulsion,
+    Terms, Vector, WallRepulsion,
 };
 use sphkit_boundaries::Periodic;
 use sphkit_kernels::CubicSpline;
@@ -100,22 +100,21 @@ pub fn build(cfg: &Config) -> Result<(Simulation<2, CubicSpline>, JaumannElastic
             }
         }
     }
+    let mut terms = Terms::default()
+        .with(WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(0.1 * U_MAX * U_MAX), cutoff: 1.0 });
+    // Damps the wall's ringing after the fluid pressure is switched on at t = 0.
+    terms.set((!cfg.rigid).then_some(ArtificialViscosity { alpha: 0.1, beta: 0.0 }));
     let sim = SimulationBuilder::new(Particles::from_inits(inits)?, CubicSpline)
         .material(fluid)
         .material(wall)
         .boundary(Periodic::along(0, 0.0, LENGTH)?)
         .params(SolverParams {
             body_force: Vector::<2>::new(8.0 * NU * U_MAX / (W * W), 0.0),
-            // Damps the wall's ringing after the fluid pressure is switched on at t = 0.
-            artificial_viscosity: (!cfg.rigid).then_some(ArtificialViscosity { alpha: 0.1, beta: 0.0 }),
-            wall_repulsion: Some(WallRepulsion {
-                strength: sphkit::RepulsionStrength::Absolute(0.1 * U_MAX * U_MAX),
-                cutoff: 1.0,
-            }),
             gradient_correction: true,
             density_band: (0.8, 1.25),
             ..Default::default()
         })
+        .terms(terms)
         .build()?;
     Ok((sim, wall))
 }

@@ -137,11 +137,9 @@ pub fn build_with(
         .inlet(0, Inlet::new("inlet", velocity, rho0))
         .outlet(1, Outlet::new("outlet").with_pressure(flow.background));
     let stats = lc.stats();
+    let mut terms = sphkit::Terms::default()
+        .with(sphkit::WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(U_MAX * U_MAX), cutoff: 1.0 });
     let mut params = SolverParams {
-        wall_repulsion: Some(sphkit::WallRepulsion {
-            strength: sphkit::RepulsionStrength::Absolute(U_MAX * U_MAX),
-            cutoff: 1.0,
-        }),
         // Filling from empty, the continuity density near the inlet grows noisy and the fluid
         // piles up there (measured: 40 % more particles than lattice sites, a 13 % mass
         // imbalance between inlet and outlet at t = 20); a Shepard re-initialisation every 20
@@ -150,8 +148,7 @@ pub fn build_with(
         ..Default::default()
     };
     if flow.regularise {
-        params.density_diffusion = Some(0.1);
-        params.particle_shifting = Some(sphkit::ParticleShifting::default());
+        terms = terms.with(sphkit::DensityDiffusion { delta: 0.1 }).with(sphkit::ParticleShifting::default());
         if let Some(tau) = flow.summation {
             params.summation_density = true;
             params.summation_relaxation = tau;
@@ -161,6 +158,7 @@ pub fn build_with(
         .material(NewtonianFluid::new(rho0, flow.c0, rho0 * flow.nu)?.with_background_pressure(flow.background)?)
         .boundary(lc)
         .params(params)
+        .terms(terms)
         .build()?;
     Ok((sim, stats))
 }

@@ -6,7 +6,7 @@
 use sphkit::geometry::lattice;
 use sphkit::{
     ArtificialStress, ArtificialViscosity, HourglassControl, ParticleInit, Particles, Result, Simulation,
-    SimulationBuilder, SolverParams, Vector,
+    SimulationBuilder, SolverParams, Terms, Vector,
 };
 use sphkit_kernels::CubicSpline;
 use sphkit_materials::JaumannElastic;
@@ -98,16 +98,14 @@ pub fn build(cfg: &Config) -> Result<(Simulation<2, CubicSpline>, JaumannElastic
         }
         inits.push(p);
     }
+    let mut terms = Terms::default();
+    terms.set(cfg.hourglass.map(|alpha| HourglassControl { alpha }));
+    terms.set(cfg.artificial_stress.map(|epsilon| ArtificialStress { epsilon, n: 4 }));
+    terms.set(cfg.artificial_viscosity.map(|alpha| ArtificialViscosity { alpha, beta: 0.0 }));
     let sim = SimulationBuilder::new(Particles::from_inits(inits)?, CubicSpline)
         .material(m)
-        .params(SolverParams {
-            density_band: (0.8, 1.2),
-            gradient_correction: cfg.correction,
-            hourglass_control: cfg.hourglass.map(|alpha| HourglassControl { alpha }),
-            artificial_stress: cfg.artificial_stress.map(|epsilon| ArtificialStress { epsilon, n: 4 }),
-            artificial_viscosity: cfg.artificial_viscosity.map(|alpha| ArtificialViscosity { alpha, beta: 0.0 }),
-            ..Default::default()
-        })
+        .params(SolverParams { density_band: (0.8, 1.2), gradient_correction: cfg.correction, ..Default::default() })
+        .terms(terms)
         .build()?;
     Ok((sim, m, tip))
 }

@@ -374,32 +374,25 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
         })
         .outlet(1, Outlet::new("outlet").with_pressure(cfg.background * rho0 * U_MEAN * U_MEAN));
     let u_max = cfg.u_max();
-    let mut params = SolverParams {
-        wall_viscosity: cfg.wall_viscosity,
-        wall_repulsion: Some(sphkit::WallRepulsion {
-            strength: sphkit::RepulsionStrength::Absolute(u_max * u_max),
-            cutoff: 1.0,
-        }),
-        ..Default::default()
-    };
+    let mut params = SolverParams { wall_viscosity: cfg.wall_viscosity, ..Default::default() };
+    let mut terms = sphkit::Terms::default()
+        .with(sphkit::WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(u_max * u_max), cutoff: 1.0 });
     if cfg.regularise {
         // The shear layer off the step edge scrambles the particles; the noise then acts as a
         // viscosity of its own. δ-SPH density diffusion and particle shifting keep the pressure
         // and the particle distribution smooth.
-        params.density_diffusion = Some(0.1);
-        params.particle_shifting = Some(sphkit::ParticleShifting::default());
+        terms = terms.with(sphkit::DensityDiffusion { delta: 0.1 }).with(sphkit::ParticleShifting::default());
     }
     if cfg.summation {
-        params.density_diffusion = Some(0.1);
         // The anti-clumping repulsion is left out: with the summation density it scrambled
         // the Re 400 flow (centreline 1.1 against 0.75, no bubble left after 24 h/U).
-        params.particle_shifting = Some(cfg.shifting);
+        terms = terms.with(sphkit::DensityDiffusion { delta: 0.1 }).with(cfg.shifting);
         params.summation_density = true;
         params.summation_relaxation = cfg.summation_relaxation;
     }
     if cfg.is_paper() {
         // At Re = 5000 the physical viscosity no longer damps what is left of that noise.
-        params.artificial_viscosity = Some(sphkit::ArtificialViscosity { alpha: 0.02, beta: 0.0 });
+        terms = terms.with(sphkit::ArtificialViscosity { alpha: 0.02, beta: 0.0 });
     }
     let mut b = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
         .material(
@@ -407,7 +400,8 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
                 .with_background_pressure(cfg.background * rho0 * U_MEAN * U_MEAN)?,
         )
         .boundary(lc)
-        .params(params);
+        .params(params)
+        .terms(terms);
     if let Some(w) = cfg.elastic {
         b = b.material(JaumannElastic::new(w.density, w.youngs, w.poisson)?);
     }

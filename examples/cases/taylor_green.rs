@@ -72,10 +72,14 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, AnyKernel>> {
         let p = -rho0 * u * u * ((4.0 * PI * x[0]).cos() + (4.0 * PI * x[1]).cos()) / 4.0;
         ParticleInit::new(x, rho0 * dx * dx, rho0 + p / (c0 * c0), cfg.h_factor * dx).with_velocity(mode(&x) * u)
     });
+    let mut terms = sphkit::Terms::default();
+    terms.set(cfg.delta.map(|delta| sphkit::DensityDiffusion { delta }));
+    terms.set(cfg.shifting);
     SimulationBuilder::new(Particles::from_inits(inits)?, cfg.kernel)
         .material(fluid)
         .boundary(Periodic::all(Vector::<2>::zeros(), Vector::<2>::new(1.0, 1.0))?)
-        .params(SolverParams { density_diffusion: cfg.delta, particle_shifting: cfg.shifting, ..Default::default() })
+        .params(SolverParams::default())
+        .terms(terms)
         .build()
 }
 

@@ -6,7 +6,7 @@ use std::path::Path;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use super::{SolverParams, Timings};
+use super::{SolverParams, Terms, Timings};
 use crate::checkpoint::{crc32, decode, encode, push_f64s, MAGIC, VERSION};
 use crate::dim::Vector;
 use crate::error::{Result, SphError};
@@ -19,6 +19,7 @@ use crate::Simulation;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct SetUp<const D: usize> {
     params: SolverParams<D>,
+    terms: Terms,
     /// Support and a few values of the kernel: kernels have no name, their numbers identify them.
     kernel: [f64; 4],
     /// Per material: name, rest density, sound speed, pairwise viscosity.
@@ -121,6 +122,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let k = &self.kernel;
         SetUp {
             params: self.params.clone(),
+            terms: self.terms.clone(),
             kernel: [k.support(), k.w(0.3, 1.0), k.w(1.1, 1.0), k.dw_dr(0.7, 1.0)],
             materials: self
                 .materials
@@ -237,6 +239,12 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             return Err(error(
                 path,
                 format!("solver parameters differ:\n  checkpoint {:?}\n  here       {:?}", theirs.params, mine.params),
+            ));
+        }
+        if theirs.terms != mine.terms {
+            return Err(error(
+                path,
+                format!("optional terms differ:\n  checkpoint {:?}\n  here       {:?}", theirs.terms, mine.terms),
             ));
         }
         let n = state.particles.len();

@@ -33,8 +33,8 @@ mod rates;
 mod setup_check;
 
 pub use params::{
-    ArtificialStress, ArtificialViscosity, HourglassControl, ParticleShifting, RepulsionStrength, SolverParams,
-    WallContinuity, WallRepulsion, WallViscosity,
+    ArtificialStress, ArtificialViscosity, DensityDiffusion, HourglassControl, OptionalTerm, ParticleShifting,
+    RepulsionStrength, SolverParams, Terms, WallContinuity, WallRepulsion, WallViscosity,
 };
 
 use std::time::{Duration, Instant};
@@ -80,6 +80,7 @@ pub struct Simulation<const D: usize, K: Kernel<D>> {
     search: Box<dyn NeighbourSearch<D>>,
     neighbours: NeighbourList,
     params: SolverParams<D>,
+    terms: Terms,
     periodic: PeriodicBox<D>,
     time: f64,
     step: u64,
@@ -126,11 +127,13 @@ pub struct SimulationBuilder<const D: usize, K: Kernel<D>> {
     pair_forces: Vec<Box<dyn PairForce<D>>>,
     search: Option<Box<dyn NeighbourSearch<D>>>,
     params: SolverParams<D>,
+    terms: Terms,
 }
 
 impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
     /// Starts a builder with the particles and the kernel. Defaults: no material (add at least one),
-    /// no boundary, a [`CellList`] search, [`SolverParams::default`].
+    /// no boundary, a [`CellList`] search, [`SolverParams::default`], [`Terms::default`] (the
+    /// wall repulsion and no other optional term).
     pub fn new(particles: Particles<D>, kernel: K) -> Self {
         Self {
             particles,
@@ -140,6 +143,7 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
             pair_forces: Vec::new(),
             search: None,
             params: SolverParams::default(),
+            terms: Terms::default(),
         }
     }
 
@@ -180,10 +184,31 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
         self
     }
 
+    /// Adds an optional term (artificial viscosity, density diffusion, …: see [`Terms`]),
+    /// replacing one of its type; its parameters are checked by [`build`](Self::build).
+    pub fn term(mut self, t: impl OptionalTerm) -> Self {
+        self.terms.set(Some(t));
+        self
+    }
+
+    /// Removes the optional term of type `T` (the default wall repulsion, say).
+    pub fn without<T: OptionalTerm>(mut self) -> Self {
+        self.terms.set::<T>(None);
+        self
+    }
+
+    /// Sets the whole set of optional terms.
+    pub fn terms(mut self, t: Terms) -> Self {
+        self.terms = t;
+        self
+    }
+
     /// Validates the set-up and computes the initial rates and time step.
     pub fn build(self) -> Result<Simulation<D, K>> {
-        let SimulationBuilder { mut particles, kernel, materials, boundaries, pair_forces, search, params } = self;
+        let SimulationBuilder { mut particles, kernel, materials, boundaries, pair_forces, search, params, terms } =
+            self;
         params.validate()?;
+        terms.validate()?;
         check_positive("kernel support", kernel.support())?;
         if particles.n_alive() == 0 {
             return Err(SphError::Empty("the simulation has no particles".into()));
@@ -265,6 +290,7 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
             search: search.unwrap_or_else(|| Box::new(CellList::<D>::new())),
             neighbours: NeighbourList::new(),
             params,
+            terms,
             periodic,
             time: 0.0,
             step: 0,
@@ -346,6 +372,11 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         &self.params
     }
 
+    /// The optional terms of the run.
+    pub fn terms(&self) -> &Terms {
+        &self.terms
+    }
+
     /// The periodic box in force (merged from the boundaries).
     pub fn periodic(&self) -> &PeriodicBox<D> {
         &self.periodic
@@ -384,7 +415,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
     /// `Σ_pairs c_ij (δ_ij + δ_ji)²/4` (see [`HourglassControl`]); the pair force is its
     /// gradient with the deformation gradients held fixed. Zero without hourglass control.
     pub fn hourglass_energy(&self) -> f64 {
-        let Some(hg) = self.params.hourglass_control else {
+        let Some(hg) = self.terms.hourglass_control else {
             return 0.0;
         };
         let p = &self.particles;
@@ -551,7 +582,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         if self.neighbours.generation() != self.particles.generation() {
             self.search_neighbours()?;
         }
-        if let Some(shift) = self.params.particle_shifting {
+        if let Some(shift) = self.terms.particle_shifting {
             self.shift_particles(shift, dt);
         }
         if self.params.shepard_every > 0 && (self.step + 1).is_multiple_of(self.params.shepard_every) {

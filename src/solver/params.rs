@@ -1,57 +1,21 @@
 use serde::{Deserialize, Serialize};
 
 pub use crate::terms::{
-    ArtificialStress, ArtificialViscosity, HourglassControl, RepulsionStrength, WallContinuity, WallRepulsion,
-    WallViscosity,
+    ArtificialStress, ArtificialViscosity, DensityDiffusion, HourglassControl, OptionalTerm, ParticleShifting,
+    RepulsionStrength, Terms, WallContinuity, WallRepulsion, WallViscosity,
 };
 
 use crate::dim::Vector;
 use crate::error::{check_non_negative, check_positive, Result, SphError};
 
-/// Fickian particle shifting (Lind et al. 2012, with the anti-clumping term of Skillen et al.
-/// 2013): after each drift, fluid adults (materials without a state; solids keep their place)
-/// move by `δr_i = −A h U dt Σ_j V_j (1 + R (W_ij/W(Δx_i))^n) ∇_i W_ij`,
-/// with `Δx_i = (m_i/ρ_i)^{1/D}`. As in δ⁺-SPH (Sun et al. 2017) the velocity scale `U` is the
-/// largest particle speed, not the local one, so that particles are also kept regular at
-/// stagnation points, where the flow stretches the distribution most and the local speed is nil.
-/// Each particle's density changes by what the shift does to its kernel sum,
-/// `Δρ_i = Σ_j m_j [W(|r_ij + δr_i − δr_j|) − W(|r_ij|)]`, as the continuity equation changes it
-/// when the flow moves the particles; without it a closed cavity gained 0.75 % of mean density
-/// per L/U. Interior adults only (neighbours adults and walls), and not with
-/// [`SolverParams::summation_density`], whose density follows the kernel sum already. Not for
-/// free surfaces, where it would push particles out.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ParticleShifting {
-    /// Diffusion coefficient A. With `dt = CFL h/c0`, A = 4 is the δ⁺-SPH strength
-    /// `CFL·Ma·(2h)²` of Sun et al. (2017).
-    pub a: f64,
-    /// Anti-clumping coefficient R (0.2).
-    pub r: f64,
-    /// Anti-clumping exponent n (4).
-    pub n: i32,
-    /// Cap on |δr| per step, in units of h (keeps neighbour lists valid).
-    pub max_shift: f64,
-    /// Carry the velocity along with the shift, `v_i += (∇v)_i δr_i` (Xu, Stansby & Laurence
-    /// 2009; Lind et al. 2012), with the first-order corrected SPH gradient. A shifted particle
-    /// otherwise keeps a velocity that belongs a little way off: across a shear layer that
-    /// mixes momentum like a viscosity of its own. Only particles whose neighbours are all
-    /// fluid adults are corrected: wall dummies carry a mirrored velocity meant for the viscous
-    /// term, and one-sided gradients at the laminar step's edge kicked particles until the
-    /// flow blew up (t = 4 h/U at Re 400).
-    #[serde(default)]
-    pub correct_velocity: bool,
-}
-
-impl Default for ParticleShifting {
-    fn default() -> Self {
-        Self { a: 4.0, r: 0.2, n: 4, max_shift: 0.05, correct_velocity: false }
-    }
-}
-
 /// Parameters of the WCSPH solver.
 ///
-/// Defaults: no body force, CFL 0.25, viscous number 0.125, force number 0.25, no cap on dt,
-/// no artificial viscosity, no artificial stress, no hourglass control, no density diffusion, no particle shifting, wall repulsion of 0.01 c0², no
+/// The integrator's settings and the run-wide choices of method; the optional terms
+/// (artificial viscosity, density diffusion, wall repulsion, artificial stress, hourglass
+/// control, particle shifting) are values of their own types added to the run
+/// ([`Terms`], [`crate::SimulationBuilder::term`]).
+///
+/// Defaults: no body force, CFL 0.25, viscous number 0.125, force number 0.25, no cap on dt, no
 /// Shepard re-initialisation, continuity density everywhere, no gradient correction, density band [0.5, 2] ρ0, sort every 25 steps,
 /// extrapolated wall velocity in the viscous term, the wall's own velocity in the continuity equation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -66,19 +30,6 @@ pub struct SolverParams<const D: usize> {
     pub force_cfl: f64,
     /// Upper bound on the time step.
     pub max_dt: f64,
-    /// Monaghan artificial viscosity; `None` switches it off.
-    pub artificial_viscosity: Option<ArtificialViscosity>,
-    /// Artificial stress in solids (materials with a state); `None` switches it off.
-    pub artificial_stress: Option<ArtificialStress>,
-    /// Hourglass control in solids (materials with a state); `None` switches it off.
-    pub hourglass_control: Option<HourglassControl>,
-    /// δ-SPH density diffusion coefficient (Molteni & Colagrossi 2009; δ ≈ 0.1); `None` switches
-    /// it off.
-    pub density_diffusion: Option<f64>,
-    /// Particle shifting; `None` switches it off.
-    pub particle_shifting: Option<ParticleShifting>,
-    /// Lennard-Jones wall repulsion; `None` switches it off.
-    pub wall_repulsion: Option<WallRepulsion>,
     /// Correct the SPH velocity gradient with the inverse of the kernel's first moment,
     /// `L = [Σ V_j (v_j − v_i) ⊗ ∇W] · [Σ V_j (x_j − x_i) ⊗ ∇W]⁻¹` (Randles & Libersky 1996), so
     /// that it is exact for linear velocity fields even where the support is truncated: at the
@@ -142,12 +93,6 @@ impl<const D: usize> Default for SolverParams<D> {
             viscous_cfl: 0.125,
             force_cfl: 0.25,
             max_dt: f64::INFINITY,
-            artificial_viscosity: None,
-            artificial_stress: None,
-            hourglass_control: None,
-            density_diffusion: None,
-            particle_shifting: None,
-            wall_repulsion: Some(WallRepulsion::default()),
             shepard_every: 0,
             summation_density: false,
             summation_relaxation: 0.0,
@@ -182,27 +127,7 @@ impl<const D: usize> SolverParams<D> {
         if self.max_dt.is_nan() || self.max_dt <= 0.0 {
             return Err(SphError::param("max_dt", self.max_dt, "must be > 0 (may be infinite)"));
         }
-        if let Some(av) = self.artificial_viscosity {
-            av.validate()?;
-        }
-        if let Some(s) = self.artificial_stress {
-            s.validate()?;
-        }
-        if let Some(hg) = self.hourglass_control {
-            hg.validate()?;
-        }
-        if let Some(d) = self.density_diffusion {
-            check_non_negative("density_diffusion", d)?;
-        }
-        if let Some(s) = self.particle_shifting {
-            check_non_negative("particle_shifting.a", s.a)?;
-            check_non_negative("particle_shifting.r", s.r)?;
-            check_positive("particle_shifting.max_shift", s.max_shift)?;
-        }
         check_non_negative("summation_relaxation", self.summation_relaxation)?;
-        if let Some(w) = self.wall_repulsion {
-            w.validate()?;
-        }
         let (lo, hi) = self.density_band;
         check_positive("density_band.0", lo)?;
         if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {

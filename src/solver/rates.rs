@@ -48,7 +48,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let n = self.particles.len();
         let support = self.kernel.support();
         let pb = self.periodic;
-        let delta = self.params.density_diffusion;
+        let delta = self.terms.density_diffusion.map(|d| d.delta);
         let correct = self.params.gradient_correction;
         let mirrored = self.params.wall_continuity == WallContinuity::Mirrored;
         let kernel = &self.kernel;
@@ -164,11 +164,11 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let any_grad = mat.iter().any(|m| m.needs_grad);
         // Dying particles keep the extra stress they had: only a material with one gives any.
         let any_tau = any_state || any_grad;
-        let av = self.params.artificial_viscosity;
-        let lj = self.params.wall_repulsion;
+        let av = self.terms.artificial_viscosity;
+        let lj = self.terms.wall_repulsion;
         // The solids' terms, where there are solids.
-        let a_s = self.params.artificial_stress.filter(|_| any_state);
-        let hg = self.params.hourglass_control.filter(|_| any_state);
+        let a_s = self.terms.artificial_stress.filter(|_| any_state);
+        let hg = self.terms.hourglass_control.filter(|_| any_state);
         let correct = self.params.gradient_correction;
         let per_pair = self.params.wall_viscosity == WallViscosity::PerPair;
         let user = &self.pair_forces;

@@ -4,7 +4,31 @@
 //! particles of one material only: across an interface the density jump is physical (blood
 //! against a steel wall: 1 against 7.83), not noise. `δ ≈ 0.1`.
 
+use serde::{Deserialize, Serialize};
+
 use super::PairGeometry;
+use crate::error::{check_non_negative, Result};
+
+/// δ-SPH density diffusion, switched on by adding it to a run
+/// ([`crate::SimulationBuilder::term`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DensityDiffusion {
+    /// The coefficient δ (0.1 in Molteni & Colagrossi 2009 and in most later uses).
+    pub delta: f64,
+}
+
+impl Default for DensityDiffusion {
+    fn default() -> Self {
+        Self { delta: 0.1 }
+    }
+}
+
+impl DensityDiffusion {
+    /// Checks the coefficient, naming it if bad.
+    pub fn validate(&self) -> Result<()> {
+        check_non_negative("density_diffusion.delta", self.delta)
+    }
+}
 
 /// The pair's term for coefficient `delta`, sound speed `c0`, densities `rho_i`, `rho_j` and the
 /// neighbour's mass `m_j`.

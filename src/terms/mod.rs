@@ -6,7 +6,7 @@
 //! Density rate (the midpoint pass):
 //! * [`continuity`]: `dρ_i/dt = Σ_j m_j v_ij·∇_i W_ij`, with the wall's velocity or its mirror
 //!   ([`WallContinuity`]);
-//! * [`delta_sph`]: density diffusion of Molteni & Colagrossi (2009).
+//! * [`delta_sph`]: density diffusion of Molteni & Colagrossi (2009) ([`DensityDiffusion`]).
 //!
 //! Acceleration (the force pass):
 //! * [`adami_wall`]: wall dummy pressure and velocity of Adami, Hu & Adams (2012)
@@ -22,6 +22,11 @@
 //! * [`velocity_gradient`]: the SPH velocity gradient and its first-order correction (Randles &
 //!   Libersky 1996), for the materials' stress and state rates.
 //!
+//! Particle shifting ([`particle_shifting`]) corrects positions after each drift.
+//!
+//! The optional terms are switched on by adding a value of their type to a run ([`Terms`],
+//! [`crate::SimulationBuilder::term`]), which owns their parameters and checks them.
+//!
 //! A term of the user's own joins the momentum sum through [`PairForce`]
 //! ([`crate::SimulationBuilder::pair_force`]).
 
@@ -33,7 +38,9 @@ pub mod delta_sph;
 pub mod fluid_solid;
 pub mod hourglass;
 pub mod morris_viscosity;
+pub mod particle_shifting;
 pub mod pressure;
+pub mod set;
 pub mod velocity_gradient;
 pub mod wall_repulsion;
 
@@ -41,7 +48,10 @@ pub use adami_wall::WallViscosity;
 pub use artificial_stress::ArtificialStress;
 pub use artificial_viscosity::ArtificialViscosity;
 pub use continuity::WallContinuity;
+pub use delta_sph::DensityDiffusion;
 pub use hourglass::HourglassControl;
+pub use particle_shifting::ParticleShifting;
+pub use set::{OptionalTerm, Terms};
 pub use wall_repulsion::{RepulsionStrength, WallRepulsion};
 
 use crate::dim::Vector;

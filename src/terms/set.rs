@@ -1,0 +1,135 @@
+//! Which optional terms a run has, each configured by its own type.
+//!
+//! The integrator's settings are [`crate::SolverParams`]; the physics that a run may have or not
+//! (artificial viscosity, density diffusion, wall repulsion, …) is added to it as a value of the
+//! term's own type, which owns its parameters and checks them:
+//!
+//! ```
+//! use sphkit::terms::{ArtificialViscosity, DensityDiffusion, Terms, WallRepulsion};
+//! let terms = Terms::default()
+//!     .with(ArtificialViscosity { alpha: 0.02, beta: 0.0 })
+//!     .with(DensityDiffusion { delta: 0.1 })
+//!     .without::<WallRepulsion>();
+//! assert_eq!(terms.get::<DensityDiffusion>(), Some(DensityDiffusion { delta: 0.1 }));
+//! assert!(terms.get::<WallRepulsion>().is_none());
+//! ```
+//!
+//! [`crate::SimulationBuilder::term`] and [`crate::SimulationBuilder::without`] do the same on a
+//! run being built. The terms every run has (continuity, pressure, Morris viscosity where a
+//! material has a viscosity, the walls of Adami et al.) are not switched here.
+
+use serde::{Deserialize, Serialize};
+
+use super::{
+    ArtificialStress, ArtificialViscosity, DensityDiffusion, HourglassControl, ParticleShifting, WallRepulsion,
+};
+use crate::error::Result;
+
+/// The optional terms of a run. The default has only the wall repulsion, which keeps fluid out
+/// of walls (`docs/wall-tightness.md`); [`Terms::none`] has none.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Terms {
+    pub(crate) density_diffusion: Option<DensityDiffusion>,
+    pub(crate) artificial_viscosity: Option<ArtificialViscosity>,
+    pub(crate) wall_repulsion: Option<WallRepulsion>,
+    pub(crate) artificial_stress: Option<ArtificialStress>,
+    pub(crate) hourglass_control: Option<HourglassControl>,
+    pub(crate) particle_shifting: Option<ParticleShifting>,
+}
+
+impl Default for Terms {
+    fn default() -> Self {
+        Self::none().with(WallRepulsion::default())
+    }
+}
+
+impl Terms {
+    /// No optional term at all (not even the wall repulsion).
+    pub fn none() -> Self {
+        Self {
+            density_diffusion: None,
+            artificial_viscosity: None,
+            wall_repulsion: None,
+            artificial_stress: None,
+            hourglass_control: None,
+            particle_shifting: None,
+        }
+    }
+
+    /// These terms with `term` added (replacing one of its type).
+    pub fn with<T: OptionalTerm>(mut self, term: T) -> Self {
+        self.set(Some(term));
+        self
+    }
+
+    /// These terms without the one of type `T`.
+    pub fn without<T: OptionalTerm>(mut self) -> Self {
+        self.set::<T>(None);
+        self
+    }
+
+    /// Adds (`Some`) or removes (`None`) the term of type `T`.
+    pub fn set<T: OptionalTerm>(&mut self, term: Option<T>) {
+        *T::slot(self) = term;
+    }
+
+    /// The term of type `T`, if the run has it.
+    pub fn get<T: OptionalTerm>(&self) -> Option<T> {
+        T::of(self)
+    }
+
+    /// Checks each term present, naming the first bad parameter.
+    pub fn validate(&self) -> Result<()> {
+        fn check<T: OptionalTerm>(t: &Option<T>) -> Result<()> {
+            t.as_ref().map_or(Ok(()), |t| t.validate())
+        }
+        check(&self.density_diffusion)?;
+        check(&self.artificial_viscosity)?;
+        check(&self.wall_repulsion)?;
+        check(&self.artificial_stress)?;
+        check(&self.hourglass_control)?;
+        check(&self.particle_shifting)
+    }
+}
+
+/// A built-in term that a run may have or not ([`Terms`]): its type is its name, its value its
+/// parameters.
+pub trait OptionalTerm: Copy + std::fmt::Debug + 'static {
+    /// Where a set of terms keeps this one.
+    fn slot(terms: &mut Terms) -> &mut Option<Self>;
+
+    /// This term in a set of terms, if there.
+    fn of(terms: &Terms) -> Option<Self>;
+
+    /// Checks the parameters, naming the first bad one.
+    fn validate(&self) -> Result<()>;
+}
+
+macro_rules! optional_term {
+    ($($ty:ty => $field:ident),* $(,)?) => {
+        $(
+            impl OptionalTerm for $ty {
+                fn slot(terms: &mut Terms) -> &mut Option<Self> {
+                    &mut terms.$field
+                }
+
+                fn of(terms: &Terms) -> Option<Self> {
+                    terms.$field
+                }
+
+                fn validate(&self) -> Result<()> {
+                    <$ty>::validate(self)
+                }
+            }
+        )*
+    };
+}
+
+optional_term!(
+    DensityDiffusion => density_diffusion,
+    ArtificialViscosity => artificial_viscosity,
+    WallRepulsion => wall_repulsion,
+    ArtificialStress => artificial_stress,
+    HourglassControl => hourglass_control,
+    ParticleShifting => particle_shifting,
+);
