@@ -102,13 +102,10 @@ impl<const D: usize> Kernel<D> for QuinticSpline {
             let t2 = t * t;
             t2 * t2 * t
         };
-        let mut s = p5(3.0 - q);
-        if q < 2.0 {
-            s -= 6.0 * p5(2.0 - q);
-        }
-        if q < 1.0 {
-            s += 15.0 * p5(1.0 - q);
-        }
+        // The inner pieces clamped at 0 rather than branched on: which of them a pair reaches
+        // varies from neighbour to neighbour, a branch the processor mispredicts, and adding a
+        // zero leaves the sum as it was, bit for bit.
+        let s = p5(3.0 - q) - 6.0 * p5((2.0 - q).max(0.0)) + 15.0 * p5((1.0 - q).max(0.0));
         Self::sigma::<D>() / hpow::<D>(h) * s
     }
 
@@ -122,13 +119,8 @@ impl<const D: usize> Kernel<D> for QuinticSpline {
             let t2 = t * t;
             t2 * t2
         };
-        let mut s = -5.0 * p4(3.0 - q);
-        if q < 2.0 {
-            s += 30.0 * p4(2.0 - q);
-        }
-        if q < 1.0 {
-            s -= 75.0 * p4(1.0 - q);
-        }
+        // Clamped, not branched on, as in `w`.
+        let s = -5.0 * p4(3.0 - q) + 30.0 * p4((2.0 - q).max(0.0)) - 75.0 * p4((1.0 - q).max(0.0));
         Self::sigma::<D>() / (hpow::<D>(h) * h) * s
     }
 }

@@ -239,7 +239,8 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 std::mem::swap(&mut f.vel[i], vw);
             }
             let (pr, rho, vel, prs) = (&*f.p, &*f.rho, &*f.vel, &*prs);
-            let ranges = repulsion_ranges::<D>(&mut self.repulsion_range, lj, mass, rho);
+            let walls_only = |i: usize| status[i] == LifeStatus::Wall;
+            let ranges = repulsion_ranges::<D>(&mut self.repulsion_range, lj, mass, rho, walls_only);
             let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
             let terms = FluidTerms { g, repulsion: lj, ranges, av, per_pair, user };
             fp.accelerations(f.acc, one_material, alive, fixed, &terms, vel, prs, pr);
@@ -254,7 +255,8 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         }
         let (pr, rho) = (&*f.p, &*f.rho);
         let (seen, prs) = (&*seen, &*prs);
-        let ranges = repulsion_ranges::<D>(&mut self.repulsion_range, lj, mass, rho);
+        let repels = |i: usize| status[i] == LifeStatus::Wall || mat[material[i]].has_state;
+        let ranges = repulsion_ranges::<D>(&mut self.repulsion_range, lj, mass, rho, repels);
 
         // The velocity a solid shows the fluid (`fluid_solid`).
         let solid_seen = &mut self.solid_seen;
@@ -694,17 +696,24 @@ struct FluidTerms<'a, const D: usize> {
     user: &'a [Box<dyn PairForce<D>>],
 }
 
-/// Each particle's wall repulsion range `r0` (none without repulsion).
+/// The wall repulsion range `r0` of each particle that repels (none without repulsion): walls,
+/// and solids, which repel the fluid as walls do; 0 for the others, which the pair loops never
+/// read (a root each for the fluid would cost what it did per pair).
 fn repulsion_ranges<'a, const D: usize>(
     out: &'a mut Vec<f64>,
     lj: Option<WallRepulsion>,
     mass: &[f64],
     rho: &[f64],
+    repels: impl Fn(usize) -> bool + Sync,
 ) -> &'a [f64] {
     out.clear();
     if let Some(lj) = lj {
         out.resize(mass.len(), 0.0);
-        out.par_iter_mut().enumerate().for_each(|(i, r0)| *r0 = lj.range::<D>(mass[i], rho[i]));
+        out.par_iter_mut().enumerate().for_each(|(i, r0)| {
+            if repels(i) {
+                *r0 = lj.range::<D>(mass[i], rho[i]);
+            }
+        });
     }
     out
 }
