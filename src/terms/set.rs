@@ -93,7 +93,8 @@ impl Terms {
 }
 
 /// A built-in term that a run may have or not ([`Terms`]): its type is its name, its value its
-/// parameters.
+/// parameters. Implemented by the built-in terms, which [`Terms`] has a place for; a term of the
+/// user's own joins the run as a [`super::PairForce`] instead.
 pub trait OptionalTerm: Copy + std::fmt::Debug + 'static {
     /// Where a set of terms keeps this one.
     fn slot(terms: &mut Terms) -> &mut Option<Self>;
