@@ -83,7 +83,7 @@ struct Args {
     per_pair_wall: bool,
     /// Laminar mode: relax the summation density over this time in h/U (default 0.1), so that
     /// δ-SPH and the continuity equation act in the interior too
-    /// (`SolverParams::summation_relaxation`); 0 replaces it every step, the scheme before.
+    /// (`SummationDensity::relaxation`); 0 replaces it every step, the scheme before.
     #[arg(long)]
     summation_relaxation: Option<f64>,
     /// Laminar mode: spacings of inlet channel before the step for the inlet particles

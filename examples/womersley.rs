@@ -53,7 +53,7 @@ struct Args {
     #[arg(long, default_value_t = 5)]
     cycles: usize,
     /// Pipe only: relaxation time of the summation density of interior adults
-    /// (`SolverParams::summation_relaxation`, in the time unit of which the period is 4;
+    /// (`SummationDensity::relaxation`, in the time unit of which the period is 4;
     /// default 0.1, about 60 steps).
     #[arg(long)]
     summation_relaxation: Option<f64>,

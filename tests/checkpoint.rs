@@ -114,7 +114,7 @@ fn checkpoint_of_another_set_up_is_refused() {
     assert!(matches!(&e, SphError::Checkpoint { reason, .. } if reason.contains("materials")), "{e}");
     // Another solver parameter.
     let mut cfg2 = step::Config::new(100.0);
-    cfg2.summation_relaxation = 0.2;
+    cfg2.wall_viscosity = sphkit::WallViscosity::PerPair;
     let mut other = step::build(&cfg2).unwrap();
     let e = other.restore_checkpoint::<()>(&path).unwrap_err();
     assert!(matches!(&e, SphError::Checkpoint { reason, .. } if reason.contains("solver parameters")), "{e}");

@@ -2,7 +2,7 @@
 //! a free corner of a solid block with the correction, and wrong without it (truncated support).
 
 use sphkit::geometry::lattice;
-use sphkit::{ParticleInit, Particles, SimulationBuilder, SolverParams, Vector};
+use sphkit::{ParticleInit, Particles, SimulationBuilder, Vector};
 use sphkit_kernels::CubicSpline;
 use sphkit_materials::JaumannElastic;
 
@@ -19,7 +19,11 @@ fn corner_shear_rate(correct: bool) -> (f64, f64) {
     let corner = 0; // the lattice starts at the lower-left corner
     let mut sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline)
         .material(m)
-        .params(SolverParams { gradient_correction: correct, ..Default::default() })
+        .terms({
+            let mut t = sphkit::Terms::default();
+            t.set(correct.then_some(sphkit::GradientCorrection));
+            t
+        })
         .build()
         .unwrap();
     sim.step_with(1e-9).unwrap();

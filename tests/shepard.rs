@@ -2,7 +2,7 @@
 //! smoothed, in new-borns as in adults.
 
 use sphkit::geometry::lattice;
-use sphkit::{LifeStatus, ParticleInit, Particles, SimulationBuilder, SolverParams, Vector};
+use sphkit::{LifeStatus, ParticleInit, Particles, SimulationBuilder, Vector};
 use sphkit_boundaries::Periodic;
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::NewtonianFluid;
@@ -31,7 +31,7 @@ fn run_as(noise: f64, status: LifeStatus) -> (f64, f64, f64) {
     let mut sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
         .material(NewtonianFluid::new(1.0, 10.0, 0.0).unwrap())
         .boundary(Periodic::all(Vector::<2>::zeros(), Vector::<2>::repeat(1.0)).unwrap())
-        .params(SolverParams { shepard_every: 1, ..Default::default() })
+        .term(sphkit::ShepardFilter { every: 1 })
         .build()
         .unwrap();
     sim.step_with(1e-9).unwrap();

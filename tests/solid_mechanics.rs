@@ -77,7 +77,11 @@ fn rigid_rotation<const D: usize>(correct: bool) -> (f64, f64) {
         .collect();
     let mut sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline)
         .material(m)
-        .params(SolverParams { gradient_correction: correct, ..Default::default() })
+        .terms({
+            let mut t = sphkit::Terms::default();
+            t.set(correct.then_some(sphkit::GradientCorrection));
+            t
+        })
         .build()
         .unwrap();
     let t_end = 0.5 * PI / omega;
@@ -139,9 +143,9 @@ fn free_body_energy<const D: usize>(correct: bool, hourglass: Option<f64>, perio
         .collect();
     let mut sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline)
         .material(m)
-        .params(SolverParams { gradient_correction: correct, ..Default::default() })
         .terms({
             let mut t = Terms::default();
+            t.set(correct.then_some(sphkit::GradientCorrection));
             t.set(hourglass.map(|alpha| HourglassControl { alpha }));
             t
         })
@@ -297,7 +301,7 @@ fn hourglass_response<const D: usize>(zigzag: f64) -> (f64, f64) {
         .collect();
     let sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), CubicSpline)
         .material(m)
-        .params(SolverParams { gradient_correction: true, ..Default::default() })
+        .term(sphkit::GradientCorrection)
         .term(HourglassControl { alpha: 5.0 })
         .build()
         .unwrap();

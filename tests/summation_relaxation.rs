@@ -1,4 +1,4 @@
-//! The summation density relaxed over a time (`SolverParams::summation_relaxation`) against the
+//! The summation density relaxed over a time (`SummationDensity::relaxation`) against the
 //! two schemes it sits between, in a body-force driven periodic channel at the laminar step's
 //! Re 400 (height 2, centreline 0.75, ν = 0.005, 10 particles per unit, c0 = 15, δ-SPH and
 //! shifting as the step uses them) started from the exact Poiseuille velocity on a jittered
@@ -57,16 +57,12 @@ fn channel(summation: bool, relaxation: f64) -> Simulation<2, QuinticSpline> {
             inits.push(ParticleInit::new(x, DX * DX, 1.0, DX).with_velocity(Vector::<2>::new(poiseuille(x[1]), 0.0)));
         }
     }
-    let terms = sphkit::Terms::default()
+    let mut terms = sphkit::Terms::default()
         .with(sphkit::WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(1.5 * 1.5), cutoff: 1.0 })
         .with(sphkit::DensityDiffusion { delta: 0.1 })
         .with(sphkit::ParticleShifting { r: 0.0, ..Default::default() });
-    let params = SolverParams {
-        body_force: Vector::<2>::new(2.0 * NU * U_MAX, 0.0),
-        summation_density: summation,
-        summation_relaxation: relaxation,
-        ..Default::default()
-    };
+    terms.set(summation.then_some(sphkit::SummationDensity { relaxation }));
+    let params = SolverParams { body_force: Vector::<2>::new(2.0 * NU * U_MAX, 0.0), ..Default::default() };
     SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
         .material(NewtonianFluid::new(1.0, 15.0, NU).unwrap())
         .boundary(Periodic::along(0, 0.0, nx as f64 * DX).unwrap())
@@ -111,7 +107,7 @@ fn relaxed_summation_keeps_a_disordered_channel_quiet_and_its_flow() {
 #[test]
 fn negative_relaxation_time_is_refused() {
     for tau in [-1.0, f64::NAN, f64::INFINITY] {
-        let p = SolverParams::<2> { summation_relaxation: tau, ..Default::default() };
-        assert!(p.validate().is_err(), "summation_relaxation = {tau} accepted");
+        let s = sphkit::SummationDensity { relaxation: tau };
+        assert!(s.validate().is_err(), "summation_density.relaxation = {tau} accepted");
     }
 }

@@ -11,9 +11,7 @@
 
 use sphkit::geometry::lattice;
 use sphkit::mesh::{TriMesh, Triangle};
-use sphkit::{
-    LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, SphError, Vector,
-};
+use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SphError, Vector};
 use sphkit_boundaries::profiles::{VelocityFn, Womersley, WomersleyGeometry};
 use sphkit_boundaries::{Inlet, Lifecycle, LifecycleStats, Outlet};
 use sphkit_kernels::QuinticSpline;
@@ -602,11 +600,10 @@ pub fn build_in(
     } else {
         1.0
     };
-    let params = SolverParams { shepard_every: (20.0 * speeds).round() as u64, ..Default::default() };
     let mut builder = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
         .material(NewtonianFluid::new(RHO, C0, MU)?)
         .boundary(lc)
-        .params(params)
+        .term(sphkit::ShepardFilter { every: (20.0 * speeds).round() as u64 })
         .term(sphkit::WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(PEAK * PEAK), cutoff: 1.0 });
     if cfg.elastic_wall {
         builder = builder.material(JaumannElastic::new(WALL_RHO, WALL_E, WALL_NU)?.with_damping(cfg.wall_damping)?);

@@ -101,6 +101,7 @@ pub fn build(cfg: &Config) -> Result<(Simulation<2, CubicSpline>, JaumannElastic
         }
     }
     let mut terms = Terms::default()
+        .with(sphkit::GradientCorrection)
         .with(WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(0.1 * U_MAX * U_MAX), cutoff: 1.0 });
     // Damps the wall's ringing after the fluid pressure is switched on at t = 0.
     terms.set((!cfg.rigid).then_some(ArtificialViscosity { alpha: 0.1, beta: 0.0 }));
@@ -110,7 +111,6 @@ pub fn build(cfg: &Config) -> Result<(Simulation<2, CubicSpline>, JaumannElastic
         .boundary(Periodic::along(0, 0.0, LENGTH)?)
         .params(SolverParams {
             body_force: Vector::<2>::new(8.0 * NU * U_MAX / (W * W), 0.0),
-            gradient_correction: true,
             density_band: (0.8, 1.25),
             ..Default::default()
         })

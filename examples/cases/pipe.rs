@@ -7,7 +7,7 @@
 #![allow(dead_code)]
 
 use sphkit::geometry::lattice;
-use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};
+use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, Vector};
 use sphkit_boundaries::profiles::{self, VelocityFn};
 use sphkit_boundaries::{Inlet, Lifecycle, LifecycleStats, Outlet};
 use sphkit_kernels::QuinticSpline;
@@ -57,7 +57,7 @@ pub struct Flow {
     /// δ-SPH density diffusion and particle shifting.
     pub regularise: bool,
     /// With `regularise`: the summation density for interior adults, relaxed over this time
-    /// ([`SolverParams::summation_relaxation`]); `None` keeps the continuity density.
+    /// ([`SummationDensity::relaxation`]); `None` keeps the continuity density.
     pub summation: Option<f64>,
 }
 
@@ -139,25 +139,20 @@ pub fn build_with(
     let stats = lc.stats();
     let mut terms = sphkit::Terms::default()
         .with(sphkit::WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(U_MAX * U_MAX), cutoff: 1.0 });
-    let mut params = SolverParams {
-        // Filling from empty, the continuity density near the inlet grows noisy and the fluid
-        // piles up there (measured: 40 % more particles than lattice sites, a 13 % mass
-        // imbalance between inlet and outlet at t = 20); a Shepard re-initialisation every 20
-        // steps removes the noise (1.2 % imbalance).
-        shepard_every: flow.shepard_every,
-        ..Default::default()
-    };
+    // Filling from empty, the continuity density near the inlet grows noisy and the fluid piles
+    // up there (measured: 40 % more particles than lattice sites, a 13 % mass imbalance between
+    // inlet and outlet at t = 20); a Shepard re-initialisation every 20 steps removes the noise
+    // (1.2 % imbalance).
+    terms.set((flow.shepard_every > 0).then_some(sphkit::ShepardFilter { every: flow.shepard_every }));
     if flow.regularise {
         terms = terms.with(sphkit::DensityDiffusion { delta: 0.1 }).with(sphkit::ParticleShifting::default());
         if let Some(tau) = flow.summation {
-            params.summation_density = true;
-            params.summation_relaxation = tau;
+            terms = terms.with(sphkit::SummationDensity { relaxation: tau });
         }
     }
     let sim = SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
         .material(NewtonianFluid::new(rho0, flow.c0, rho0 * flow.nu)?.with_background_pressure(flow.background)?)
         .boundary(lc)
-        .params(params)
         .terms(terms)
         .build()?;
     Ok((sim, stats))

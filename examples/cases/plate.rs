@@ -102,9 +102,10 @@ pub fn build(cfg: &Config) -> Result<(Simulation<2, CubicSpline>, JaumannElastic
     terms.set(cfg.hourglass.map(|alpha| HourglassControl { alpha }));
     terms.set(cfg.artificial_stress.map(|epsilon| ArtificialStress { epsilon, n: 4 }));
     terms.set(cfg.artificial_viscosity.map(|alpha| ArtificialViscosity { alpha, beta: 0.0 }));
+    terms.set(cfg.correction.then_some(sphkit::GradientCorrection));
     let sim = SimulationBuilder::new(Particles::from_inits(inits)?, CubicSpline)
         .material(m)
-        .params(SolverParams { density_band: (0.8, 1.2), gradient_correction: cfg.correction, ..Default::default() })
+        .params(SolverParams { density_band: (0.8, 1.2), ..Default::default() })
         .terms(terms)
         .build()?;
     Ok((sim, m, tip))

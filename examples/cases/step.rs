@@ -109,7 +109,7 @@ pub struct Config {
     pub regularise: bool,
     /// The laminar scheme that keeps density and particle volume together: δ-SPH, particle
     /// shifting without its anti-clumping term, and the summation density for interior adults
-    /// ([`SolverParams::summation_density`]). Plain continuity density drifts: unshifted, the
+    /// ([`sphkit::SummationDensity`]). Plain continuity density drifts: unshifted, the
     /// disordered particles carry too much drag (the Re 100 bubble shrinks to 2.4 h over
     /// 24–48 h/U, the Re 400 one stops at 4.3 h); shifted, the channel loses particles at
     /// ρ = 1 (2327 → 2259 adults in 24 h/U) and its flow runs 5 % fast.
@@ -129,7 +129,7 @@ pub struct Config {
     /// 3.216 (3.379 with the relaxed summation) against 3.112 (3.136) when they are released
     /// half a spacing before the edge, as the reference's profile is prescribed at the edge.
     pub inlet_lead: f64,
-    /// Relaxation time of the summation density in h/U ([`SolverParams::summation_relaxation`];
+    /// Relaxation time of the summation density in h/U ([`SummationDensity::relaxation`];
     /// laminar default 0.1, 0 replaces it every step). Relaxed, the particle noise halves and
     /// x_r moves downstream at every Re (Re 400: about 7.3 against 6.35 once settled).
     pub summation_relaxation: f64,
@@ -374,7 +374,7 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
         })
         .outlet(1, Outlet::new("outlet").with_pressure(cfg.background * rho0 * U_MEAN * U_MEAN));
     let u_max = cfg.u_max();
-    let mut params = SolverParams { wall_viscosity: cfg.wall_viscosity, ..Default::default() };
+    let params = SolverParams { wall_viscosity: cfg.wall_viscosity, ..Default::default() };
     let mut terms = sphkit::Terms::default()
         .with(sphkit::WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(u_max * u_max), cutoff: 1.0 });
     if cfg.regularise {
@@ -387,8 +387,7 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
         // The anti-clumping repulsion is left out: with the summation density it scrambled
         // the Re 400 flow (centreline 1.1 against 0.75, no bubble left after 24 h/U).
         terms = terms.with(sphkit::DensityDiffusion { delta: 0.1 }).with(cfg.shifting);
-        params.summation_density = true;
-        params.summation_relaxation = cfg.summation_relaxation;
+        terms = terms.with(sphkit::SummationDensity { relaxation: cfg.summation_relaxation });
     }
     if cfg.is_paper() {
         // At Re = 5000 the physical viscosity no longer damps what is left of that noise.

@@ -55,7 +55,7 @@ pub struct Config {
     /// Cycles to run; the last is measured.
     pub cycles: usize,
     /// Pipe only: the summation density of interior adults relaxed over this time
-    /// ([`sphkit::SolverParams::summation_relaxation`]; the example's default 0.1); `None`
+    /// ([`sphkit::SummationDensity`]; the example's default 0.1); `None`
     /// keeps the continuity density.
     pub summation: Option<f64>,
 }

@@ -5,8 +5,8 @@
 //! * continuity: `dρ_i/dt = Σ m_j (v_i − v_j)·∇_i W_ij` (+ δ-SPH diffusion
 //!   `δ h̄ c0 Σ 2 (ρ_j − ρ_i) (x_j − x_i)·∇_i W_ij / (r² + 0.01h̄²) · m_j/ρ_j`, fluid pairs only);
 //!   optionally replaced for interior fluid adults by the summation density `Σ m_j W_ij`
-//!   ([`SolverParams::summation_density`]), outright or relaxed towards it over a time
-//!   ([`SolverParams::summation_relaxation`]);
+//!   ([`SummationDensity`]), outright or relaxed towards it over a time
+//!   ([`SummationDensity::relaxation`]);
 //! * momentum: `dv_i/dt = Σ m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij I)·∇_i W_ij + F_visc + g` with
 //!   `σ = −pI + S` (Eqs. 4 and 9 of the reference paper) and the Monaghan term `Π_ij` if enabled;
 //! * laminar viscosity, when a material gives [`Material::pairwise_viscosity`]: the Morris, Fox &
@@ -33,8 +33,9 @@ mod rates;
 mod setup_check;
 
 pub use params::{
-    ArtificialStress, ArtificialViscosity, DensityDiffusion, HourglassControl, OptionalTerm, ParticleShifting,
-    RepulsionStrength, SolverParams, Terms, WallContinuity, WallRepulsion, WallViscosity,
+    ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, HourglassControl, OptionalTerm,
+    ParticleShifting, RepulsionStrength, ShepardFilter, SolverParams, SummationDensity, Terms, WallContinuity,
+    WallRepulsion, WallViscosity,
 };
 
 use std::time::{Duration, Instant};
@@ -585,11 +586,11 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         if let Some(shift) = self.terms.particle_shifting {
             self.shift_particles(shift, dt);
         }
-        if self.params.shepard_every > 0 && (self.step + 1).is_multiple_of(self.params.shepard_every) {
+        if self.terms.shepard_filter.is_some_and(|s| (self.step + 1).is_multiple_of(s.every)) {
             self.shepard_density();
         }
-        if self.params.summation_density {
-            self.summation_density(dt);
+        if let Some(s) = self.terms.summation_density {
+            self.summation_density(s.relaxation, dt);
         }
         let t1 = Instant::now();
         self.forces();
@@ -693,8 +694,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         f.rho.par_iter_mut().enumerate().for_each(|(i, r)| *r = filtered[i].0);
     }
 
-    fn summation_density(&mut self, dt: f64) {
-        let tau = self.params.summation_relaxation;
+    fn summation_density(&mut self, tau: f64, dt: f64) {
         // A step longer than τ cannot overshoot the summation value.
         let k = if tau > 0.0 { (dt / tau).min(1.0) } else { 1.0 };
         let kernel = &self.kernel;
@@ -800,7 +800,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         // With the summation density the interior adults' density follows the kernel sum
         // already (relaxed over τ); adding the shift's change as well made a disordered periodic
         // channel (tests/summation_relaxation.rs) 3.6 times noisier (0.0136 U against 0.0038).
-        let summation = self.params.summation_density;
+        let summation = self.terms.summation_density.is_some();
         let mirrored = self.params.wall_continuity == WallContinuity::Mirrored;
         let drho = &mut self.shift_drho;
         drho.resize(p.len(), 0.0);

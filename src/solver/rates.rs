@@ -49,7 +49,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let support = self.kernel.support();
         let pb = self.periodic;
         let delta = self.terms.density_diffusion.map(|d| d.delta);
-        let correct = self.params.gradient_correction;
+        let correct = self.terms.gradient_correction.is_some();
         let mirrored = self.params.wall_continuity == WallContinuity::Mirrored;
         let kernel = &self.kernel;
         let mat: &[MatInfo] = &self.mat;
@@ -169,7 +169,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         // The solids' terms, where there are solids.
         let a_s = self.terms.artificial_stress.filter(|_| any_state);
         let hg = self.terms.hourglass_control.filter(|_| any_state);
-        let correct = self.params.gradient_correction;
+        let correct = self.terms.gradient_correction.is_some();
         let per_pair = self.params.wall_viscosity == WallViscosity::PerPair;
         let user = &self.pair_forces;
         let f = self.particles.fields();

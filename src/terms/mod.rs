@@ -22,7 +22,9 @@
 //! * [`velocity_gradient`]: the SPH velocity gradient and its first-order correction (Randles &
 //!   Libersky 1996), for the materials' stress and state rates.
 //!
-//! Particle shifting ([`particle_shifting`]) corrects positions after each drift.
+//! Particle shifting ([`particle_shifting`]) corrects positions after each drift; the Shepard
+//! filter and the summation density ([`density_reinitialisation`]) reset densities between the
+//! passes.
 //!
 //! The optional terms are switched on by adding a value of their type to a run ([`Terms`],
 //! [`crate::SimulationBuilder::term`]), which owns their parameters and checks them.
@@ -35,6 +37,7 @@ pub mod artificial_stress;
 pub mod artificial_viscosity;
 pub mod continuity;
 pub mod delta_sph;
+pub mod density_reinitialisation;
 pub mod fluid_solid;
 pub mod hourglass;
 pub mod morris_viscosity;
@@ -49,9 +52,11 @@ pub use artificial_stress::ArtificialStress;
 pub use artificial_viscosity::ArtificialViscosity;
 pub use continuity::WallContinuity;
 pub use delta_sph::DensityDiffusion;
+pub use density_reinitialisation::{ShepardFilter, SummationDensity};
 pub use hourglass::HourglassControl;
 pub use particle_shifting::ParticleShifting;
 pub use set::{OptionalTerm, Terms};
+pub use velocity_gradient::GradientCorrection;
 pub use wall_repulsion::{RepulsionStrength, WallRepulsion};
 
 use crate::dim::Vector;

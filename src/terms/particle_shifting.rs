@@ -16,7 +16,7 @@ use crate::error::{check_non_negative, check_positive, Result};
 /// `Δρ_i = Σ_j m_j [W(|r_ij + δr_i − δr_j|) − W(|r_ij|)]`, as the continuity equation changes it
 /// when the flow moves the particles; without it a closed cavity gained 0.75 % of mean density
 /// per L/U. Interior adults only (neighbours adults and walls), and not with
-/// [`crate::SolverParams::summation_density`], whose density follows the kernel sum already. Not for
+/// [`crate::SummationDensity`], whose density follows the kernel sum already. Not for
 /// free surfaces, where it would push particles out.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ParticleShifting {

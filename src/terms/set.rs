@@ -15,13 +15,16 @@
 //! ```
 //!
 //! [`crate::SimulationBuilder::term`] and [`crate::SimulationBuilder::without`] do the same on a
-//! run being built. The terms every run has (continuity, pressure, Morris viscosity where a
-//! material has a viscosity, the walls of Adami et al.) are not switched here.
+//! run being built. Besides the pair terms, the density re-initialisations ([`ShepardFilter`],
+//! [`SummationDensity`]), the particle shifting and the [`GradientCorrection`] of the velocity
+//! gradient are switched the same way. The terms every run has (continuity, pressure, Morris
+//! viscosity where a material has a viscosity, the walls of Adami et al.) are not switched here.
 
 use serde::{Deserialize, Serialize};
 
 use super::{
-    ArtificialStress, ArtificialViscosity, DensityDiffusion, HourglassControl, ParticleShifting, WallRepulsion,
+    ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, HourglassControl, ParticleShifting,
+    ShepardFilter, SummationDensity, WallRepulsion,
 };
 use crate::error::Result;
 
@@ -35,6 +38,9 @@ pub struct Terms {
     pub(crate) artificial_stress: Option<ArtificialStress>,
     pub(crate) hourglass_control: Option<HourglassControl>,
     pub(crate) particle_shifting: Option<ParticleShifting>,
+    pub(crate) shepard_filter: Option<ShepardFilter>,
+    pub(crate) summation_density: Option<SummationDensity>,
+    pub(crate) gradient_correction: Option<GradientCorrection>,
 }
 
 impl Default for Terms {
@@ -53,6 +59,9 @@ impl Terms {
             artificial_stress: None,
             hourglass_control: None,
             particle_shifting: None,
+            shepard_filter: None,
+            summation_density: None,
+            gradient_correction: None,
         }
     }
 
@@ -88,7 +97,10 @@ impl Terms {
         check(&self.wall_repulsion)?;
         check(&self.artificial_stress)?;
         check(&self.hourglass_control)?;
-        check(&self.particle_shifting)
+        check(&self.particle_shifting)?;
+        check(&self.shepard_filter)?;
+        check(&self.summation_density)?;
+        check(&self.gradient_correction)
     }
 }
 
@@ -133,4 +145,7 @@ optional_term!(
     ArtificialStress => artificial_stress,
     HourglassControl => hourglass_control,
     ParticleShifting => particle_shifting,
+    ShepardFilter => shepard_filter,
+    SummationDensity => summation_density,
+    GradientCorrection => gradient_correction,
 );

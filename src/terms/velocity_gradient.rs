@@ -4,12 +4,30 @@
 //! 1996), exact for linear velocity fields even where the support is truncated: at the free
 //! surfaces of a thin solid, whose outer fibres carry the bending stress.
 
+use serde::{Deserialize, Serialize};
+
 use super::MatInfo;
 use crate::boundary::PeriodicBox;
 use crate::dim::{Tensor, Vector};
 use crate::kernel::Kernel;
 use crate::neighbour::NeighbourList;
 use crate::status::LifeStatus;
+
+/// Correct the SPH velocity gradient with the inverse of the kernel's first moment,
+/// `L = [Σ V_j (v_j − v_i) ⊗ ∇W] · [Σ V_j (x_j − x_i) ⊗ ∇W]⁻¹` (Randles & Libersky 1996), so
+/// that it is exact for linear velocity fields even where the support is truncated: at the
+/// free surfaces of a thin solid, whose outer fibres carry the bending stress.
+/// Solids' stress gradient between solid particles is then corrected with the same matrix
+/// (`pressure::corrected`), so that the power of the pair forces is the stress power.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct GradientCorrection;
+
+impl GradientCorrection {
+    /// Nothing to check: the correction has no parameter.
+    pub fn validate(&self) -> crate::error::Result<()> {
+        Ok(())
+    }
+}
 
 /// Restricts a solid particle's kinematics to its solid neighbours: the strain of a wall is made
 /// by the wall, whatever the fluid beside it does (the fluid may slip past and carries no shear
