@@ -30,7 +30,8 @@ pub struct ParticleInit<const D: usize> {
     pub status: LifeStatus,
     /// Index into the simulation's list of materials.
     pub material: usize,
-    /// A fixed particle never moves (walls, mothers, killers, clamped solid particles).
+    /// A fixed particle is not moved by the integrator (walls, mothers, killers, clamped solid
+    /// particles); a boundary may move it (a moving wall: `sphkit_boundaries::MovingWall`).
     pub fixed: bool,
     /// Free user tag, e.g. which inlet or outlet a particle belongs to.
     pub group: u32,

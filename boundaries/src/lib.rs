@@ -7,15 +7,19 @@
 //! * [`Planes`]: birth and death planes (the paper's first solution, section 4.2, and the
 //!   DualSPHysics-style buffer threshold).
 //! * [`Periodic`]: the domain wraps along chosen axes (inlet and outlet must match).
+//! * [`MovingWall`]: wall particles with a prescribed velocity, translating (a piston) or
+//!   sliding along themselves (a driven lid).
 //! * [`profiles`]: prescribed inlet velocities (uniform, parabolic, Womersley, user functions).
 
 #![warn(missing_docs)]
 
 mod lifecycle;
+mod moving_wall;
 mod periodic;
 mod planes;
 pub mod profiles;
 
 pub use lifecycle::{nearest_distance, FlowCounter, Inlet, Lifecycle, LifecycleStats, Outlet};
+pub use moving_wall::{MotionFn, MovingWall};
 pub use periodic::Periodic;
 pub use planes::{BirthPlane, DeathPlane, Planes, PlanesStats};

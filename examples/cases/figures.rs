@@ -200,7 +200,8 @@ pub fn lines(
     for (name, pts, c) in curves {
         let c = *c;
         let s = chart.draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2))).map_err(err)?;
-        if text {
+        // An unnamed series (one of a family drawn alike) takes no legend entry.
+        if text && !name.is_empty() {
             s.label(name.to_string())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
         }

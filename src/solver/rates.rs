@@ -219,11 +219,14 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         values.resize(walls.len(), (0.0, 0.0, Vector::zeros()));
         let (one_material, periodic) = (materials.len() == 1, pb.any());
         {
-            let (pr, rho) = (&*f.p, &*f.rho);
+            let (pr, rho, acc) = (&*f.p, &*f.rho, &*f.acc);
             let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
             values.par_iter_mut().zip(walls.par_iter()).for_each(|(out, &i)| {
                 let i = i as usize;
-                let sums = specialised!(periodic, one_material, fp.wall_sums(i, any_solid, pr, g));
+                // A moving wall's acceleration (what its boundary prescribes; zero at rest)
+                // enters as the inertial force of its frame, `g − a_w` (Adami et al. 2012).
+                let g_w = if status[i] == LifeStatus::Wall { g - acc[i] } else { g };
+                let sums = specialised!(periodic, one_material, fp.wall_sums(i, any_solid, pr, g_w));
                 *out = match sums.pressure() {
                     Some(pw) => {
                         // Walls mirror the fluid velocity for no-slip; mothers continue the
@@ -405,6 +408,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             return;
         }
         f.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
+            if status[i] == LifeStatus::Wall {
+                return;
+            }
             *acc = Vector::zeros();
             if !alive[i] || !status[i].is_integrated() || fixed[i] {
                 return;
@@ -675,7 +681,8 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
     }
 
     /// Every particle's acceleration: [`acceleration`](Self::acceleration) for the live,
-    /// integrated, free ones, zero for the others.
+    /// integrated, free ones, zero for the others but walls, which keep what their boundary
+    /// prescribed.
     #[allow(clippy::too_many_arguments)]
     fn accelerations(
         &self,
@@ -690,6 +697,10 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
     ) {
         let periodic = self.pb.any();
         acc.par_iter_mut().enumerate().for_each(|(i, a)| {
+            // A wall's acceleration is its boundary's prescription (the wall sums read it).
+            if self.status[i] == LifeStatus::Wall {
+                return;
+            }
             *a = if alive[i] && self.status[i].is_integrated() && !fixed[i] {
                 specialised!(periodic, one_material, self.acceleration(i, terms, seen, prs, pr))
             } else {

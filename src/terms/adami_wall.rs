@@ -1,7 +1,9 @@
 //! Wall dummy particles after Adami, Hu & Adams (2012): each fixed wall particle `w` takes the
 //! pressure and velocity that continue the fluid around it,
 //! `p_w = Σ_f (p_f + ρ_f (g − a_w)·r_wf) W_wf / Σ_f W_wf` and the dummy velocity `2 v_w − ṽ_f`
-//! with `ṽ_f = Σ_f v_f W_wf / Σ_f W_wf`, and the density of that pressure by its material's
+//! with `ṽ_f = Σ_f v_f W_wf / Σ_f W_wf`, where `v_w` and `a_w` are the wall particle's velocity
+//! and acceleration (zero for a wall at rest; a moving wall's boundary prescribes them), and the
+//! density of that pressure by its material's
 //! equation of state. The pair sums then treat it as any other neighbour: the pressure term keeps
 //! the fluid out, the viscous term gives no-slip ([`WallViscosity`]). Mothers (inlets) take the
 //! pressure in the same way but show their prescribed velocity as it is.
