@@ -8,10 +8,11 @@
 //! the shear rate, and the velocity is its integral from the wall. The body force is chosen so
 //! that the wall shear rate is 100 1/s; the channel is 1 mm wide, the pipe 1 mm across.
 //!
-//! By default: both laws in the channel, the Carreau law in the pipe. The Casson pipe at 12
-//! across misses its 3 % bound (3.91 % of the centreline velocity: the lattice-cut, staircase
-//! wall, most of whose error sits in the first two rings; `docs/validation.md`), so it runs
-//! only with `--model casson`, and fails there.
+//! By default both laws run in both shapes. The pipe's particles are body-fitted: concentric
+//! rings of fluid and wall, so that the wall is a smooth cylinder. Cut from the Cartesian
+//! lattice instead (`--layout lattice`), its wall is a staircase, and at 12 across the Casson
+//! pipe is 3.91 % off (the Carreau one 2.85 %), most of it from the first two rings beside the
+//! wall; the rings take both to about 1.3 % (`docs/validation.md`).
 //!
 //! ```text
 //! cargo run --release --example non_newtonian_channel [-- --model casson --n-across 24 --out out/nn]
@@ -43,8 +44,7 @@ const WALL_SHEAR_RATE: f64 = 100.0;
 #[derive(Parser, Debug)]
 #[command(about = "Steady shear-thinning blood flow in a periodic channel against the exact profile")]
 struct Args {
-    /// Viscosity law: carreau, casson, cross, power-law, or all (carreau and casson; the
-    /// Casson pipe only when asked for by name).
+    /// Viscosity law: carreau, casson, cross, power-law, or all (carreau and casson).
     #[arg(long, default_value = "all")]
     model: String,
     /// Fluid particles across the channel.
@@ -62,12 +62,16 @@ struct Args {
     /// Largest acceptable error in the channel, % of the exact centreline velocity.
     #[arg(long, default_value_t = 1.0)]
     tolerance: f64,
-    /// Largest acceptable error in the pipe, whose wall is cut from the lattice (a staircase).
+    /// Largest acceptable error in the pipe, % of the exact centreline velocity.
     #[arg(long, default_value_t = 3.0)]
     tolerance_3d: f64,
     /// Folder for the profile CSV and figure.
     #[arg(long)]
     out: Option<std::path::PathBuf>,
+    /// Particles of the pipe: `rings` (body-fitted: concentric rings of fluid and wall, the
+    /// wall a smooth cylinder) or `lattice` (cut from the Cartesian lattice, a staircase wall).
+    #[arg(long, default_value = "rings")]
+    layout: String,
 }
 
 fn main() {
@@ -146,6 +150,7 @@ fn build<const D: usize>(
     n_across: usize,
     f: f64,
     c0: f64,
+    rings: bool,
 ) -> Result<Simulation<D, QuinticSpline>> {
     let dx = 2.0 * R / n_across as f64;
     let h = dx;
@@ -156,12 +161,36 @@ fn build<const D: usize>(
     let mut max = Vector::<D>::repeat(R + depth);
     (min[0], max[0]) = (0.0, lx);
     let mut inits = Vec::new();
-    for x in lattice(min, max, dx) {
-        let r = from_centre(&x);
-        if r < R {
-            inits.push(ParticleInit::new(x, mass, BLOOD_DENSITY, h));
-        } else if r < R + depth {
-            inits.push(ParticleInit::new(x, mass, BLOOD_DENSITY, h).with_status(LifeStatus::Wall));
+    if D == 3 && rings {
+        // Rings of radius (k + ½) dx, each with the whole number of particles nearest to its
+        // circumference over dx, each particle carrying its share of the annulus k dx … (k+1) dx,
+        // in layers dx apart along the axis; the wall's rings go on beyond R in the same way.
+        let layers = (depth / dx).round() as usize;
+        for k in 0..(n_across / 2 + layers) {
+            let r = (k as f64 + 0.5) * dx;
+            let count = ((2.0 * std::f64::consts::PI * r / dx).round() as usize).max(1);
+            let m = BLOOD_DENSITY * 2.0 * std::f64::consts::PI * r * dx * dx / count as f64;
+            for layer in 0..12 {
+                // Each layer turned by half a gap against the last, so that rings do not stack
+                // into lines along the axis.
+                let turn = if layer % 2 == 0 { 0.0 } else { 0.5 };
+                for a in 0..count {
+                    let phi = 2.0 * std::f64::consts::PI * (a as f64 + turn) / count as f64;
+                    let mut x = Vector::<D>::zeros();
+                    (x[0], x[1], x[2]) = ((layer as f64 + 0.5) * dx, r * phi.cos(), r * phi.sin());
+                    let p = ParticleInit::new(x, m, BLOOD_DENSITY, h);
+                    inits.push(if r < R { p } else { p.with_status(LifeStatus::Wall) });
+                }
+            }
+        }
+    } else {
+        for x in lattice(min, max, dx) {
+            let r = from_centre(&x);
+            if r < R {
+                inits.push(ParticleInit::new(x, mass, BLOOD_DENSITY, h));
+            } else if r < R + depth {
+                inits.push(ParticleInit::new(x, mass, BLOOD_DENSITY, h).with_status(LifeStatus::Wall));
+            }
         }
     }
     let mut g = Vector::<D>::zeros();
@@ -205,6 +234,7 @@ fn case<const D: usize>(
     t_end: f64,
     csv: &mut Option<std::fs::File>,
     out: Option<&std::path::Path>,
+    rings: bool,
 ) -> Result<(f64, usize)> {
     let shape = if D == 2 { "channel" } else { "pipe" };
     // The body force that makes the wall shear rate 100 1/s: τ_w = ρ F R (channel), ρ F R/2 (pipe).
@@ -213,7 +243,7 @@ fn case<const D: usize>(
     let exact = Exact::new(&law, tau_w);
     let u_c = exact.centre();
     let dx = 2.0 * R / n_across as f64;
-    let mut sim = build::<D>(law, n_across, f, 20.0 * u_c)?;
+    let mut sim = build::<D>(law, n_across, f, 20.0 * u_c, rings)?;
     println!(
         "{name} {shape}: {} m across, {n_across} particles, F = {f:.4} m/s², exact centreline {u_c:.5e} m/s, μ {:.4e} Pa·s at the wall, {:.4e} Pa·s at the centre",
         2.0 * R,
@@ -256,7 +286,10 @@ fn case<const D: usize>(
         let dots: Vec<(f64, f64)> = prof.iter().map(|&(s, u, _, _)| (s * 1e3, u * 1e3)).collect();
         figures::lines(
             &dir.join(format!("profile_{name}_{shape}.png")),
-            &format!("{name} blood, periodic {shape}, {n_across} across: steady profile"),
+            &format!(
+                "{name} blood, periodic {shape}{}, {n_across} across: steady profile",
+                if D == 3 && rings { " (rings)" } else { "" }
+            ),
             "distance from the wall [mm]",
             "u [mm/s]",
             &[("exact", curve, BLACK)],
@@ -282,25 +315,35 @@ fn run(args: &Args) -> Result<bool> {
         None => None,
     };
     let out = args.out.as_deref();
+    let rings = match args.layout.as_str() {
+        "rings" => true,
+        "lattice" => false,
+        other => {
+            return Err(SphError::UnknownName {
+                kind: "pipe layout".into(),
+                name: other.into(),
+                known: "rings, lattice".into(),
+            })
+        }
+    };
     for (name, law) in models(&args.model)? {
         if args.dim != Some(3) {
-            let (err, left) = case::<2>(name, law, args.n_across, args.t_end, &mut csv, out)?;
+            let (err, left) = case::<2>(name, law, args.n_across, args.t_end, &mut csv, out, false)?;
             ok &= 100.0 * err <= args.tolerance && left == 0;
             summary.push(format!("{name} channel {:.2} %", 100.0 * err));
         }
-        // The Casson pipe at 12 across is 3.91 % off, over the 3 % bound (the lattice-cut wall):
-        // run on request only (`--model casson`), until body-fitted walls (issue 28).
-        if args.dim != Some(2) && !(args.model == "all" && name == "casson") {
-            let (err, left) = case::<3>(name, law, args.n_across_3d, args.t_end, &mut csv, out)?;
+        if args.dim != Some(2) {
+            let (err, left) = case::<3>(name, law, args.n_across_3d, args.t_end, &mut csv, out, rings)?;
             ok &= 100.0 * err <= args.tolerance_3d && left == 0;
             summary.push(format!("{name} pipe {:.2} %", 100.0 * err));
         }
     }
     println!(
-        "non_newtonian_channel: max profile error {} of the exact centreline velocity at {} across (channel) and {} (pipe) (reference exact steady profile of each law; tolerance {} % / {} %){}",
+        "non_newtonian_channel: max profile error {} of the exact centreline velocity at {} across (channel) and {} (pipe, {}) (reference exact steady profile of each law; tolerance {} % / {} %){}",
         summary.join(", "),
         args.n_across,
         args.n_across_3d,
+        args.layout,
         args.tolerance,
         args.tolerance_3d,
         if ok { "" } else { ": FAILED" }
