@@ -38,6 +38,11 @@ pub mod solver;
 pub mod status;
 pub mod terms;
 
+// The README's quick start is compiled and run with the doctests, so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
 /// The linear-algebra crate sphkit's vectors and tensors come from.
 pub use nalgebra;
 
@@ -50,8 +55,8 @@ pub use neighbour::{BruteForce, CellList, KdTreeSearch, NeighbourList, Neighbour
 pub use particles::{ParticleFields, ParticleInit, Particles};
 pub use solver::{
     ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, HourglassControl, MorrisViscosity,
-    OptionalTerm, ParticleShifting, RepulsionStrength, ShepardFilter, Simulation, SimulationBuilder, SolverParams,
-    SummationDensity, Terms, Timings, WallContinuity, WallRepulsion, WallViscosity,
+    OptionalTerm, ParticleShifting, RegionAverage, RepulsionStrength, Section, ShepardFilter, Simulation,
+    SimulationBuilder, SolverParams, SummationDensity, Terms, Timings, WallContinuity, WallRepulsion, WallViscosity,
 };
 pub use status::LifeStatus;
 pub use terms::{PairContext, PairForce, PairGeometry};

@@ -10,7 +10,9 @@
 //! * momentum: `dv_i/dt = Σ m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij I)·∇_i W_ij + F_visc + g` with
 //!   `σ = −pI + S` (Eqs. 4 and 9 of the reference paper) and the Monaghan term `Π_ij` if enabled;
 //! * laminar viscosity, when a material gives [`Material::pairwise_viscosity`]: the Morris, Fox &
-//!   Zhu (1997) form `Σ m_j (μ_i + μ_j)/(ρ_i ρ_j) · (r_ij·∇_i W_ij)/(r² + 0.01h̄²) · (v_i − v_j)`.
+//!   Zhu (1997) form `Σ m_j (μ_i + μ_j)/(ρ_i ρ_j) · (r_ij·∇_i W_ij)/(r² + ε) · (v_i − v_j)`
+//!   ([`MorrisViscosity::regularisation`] `ε`, 0 by default; `4 μ_i μ_j/(μ_i + μ_j)` for the
+//!   pair where the viscosity varies from particle to particle).
 //!   It is used instead of differentiating the SPH stress of Eqs. 10–11 twice because it needs
 //!   only first derivatives of the kernel and stays accurate next to walls at 20–40 particles
 //!   across a channel; materials that want the paper's tensor form return the viscous stress from
@@ -29,6 +31,7 @@
 
 mod checkpoint;
 mod params;
+mod probes;
 mod rates;
 mod setup_check;
 
@@ -37,6 +40,7 @@ pub use params::{
     OptionalTerm, ParticleShifting, RepulsionStrength, ShepardFilter, SolverParams, SummationDensity, Terms,
     WallContinuity, WallRepulsion, WallViscosity,
 };
+pub use probes::{RegionAverage, Section};
 
 use std::time::{Duration, Instant};
 
@@ -426,23 +430,6 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
     /// The periodic box in force (merged from the boundaries).
     pub fn periodic(&self) -> &PeriodicBox<D> {
         &self.periodic
-    }
-
-    /// Fluid pressure at a point (a probe): the Shepard (kernel-weighted) average over the
-    /// adult and new-born particles of fluid materials whose support reaches `x`;
-    /// `None` where none does. Visits every particle: for sampling, not for the step loop.
-    pub fn probe_pressure(&self, x: &Vector<D>) -> Option<f64> {
-        let p = &self.particles;
-        let (mut sw, mut spw) = (0.0, 0.0);
-        for i in p.alive_indices() {
-            if !matches!(p.status()[i], LifeStatus::Adult | LifeStatus::NewBorn) || self.mat[p.material()[i]].solid {
-                continue;
-            }
-            let w = self.kernel.w(self.periodic.min_image(p.pos()[i] - x).norm(), p.h()[i]);
-            sw += w;
-            spw += w * p.p()[i];
-        }
-        (sw > 0.0).then(|| spw / sw)
     }
 
     /// Fluid particles (adults, new-borns and dying of materials without a state) whose centre
