@@ -33,6 +33,7 @@ use sphkit::{
     LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, SphError, Vector,
 };
 use sphkit_boundaries::Periodic;
+use sphkit_geometry::pipe_rings;
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::{GeneralisedNewtonian, ShearViscosity, BLOOD_DENSITY};
 
@@ -162,25 +163,15 @@ fn build<const D: usize>(
     (min[0], max[0]) = (0.0, lx);
     let mut inits = Vec::new();
     if D == 3 && rings {
-        // Rings of radius (k + ½) dx, each with the whole number of particles nearest to its
-        // circumference over dx, each particle carrying its share of the annulus k dx … (k+1) dx,
-        // in layers dx apart along the axis; the wall's rings go on beyond R in the same way.
-        let layers = (depth / dx).round() as usize;
-        for k in 0..(n_across / 2 + layers) {
-            let r = (k as f64 + 0.5) * dx;
-            let count = ((2.0 * std::f64::consts::PI * r / dx).round() as usize).max(1);
-            let m = BLOOD_DENSITY * 2.0 * std::f64::consts::PI * r * dx * dx / count as f64;
-            for layer in 0..12 {
-                // Each layer turned by half a gap against the last, so that rings do not stack
-                // into lines along the axis.
-                let turn = if layer % 2 == 0 { 0.0 } else { 0.5 };
-                for a in 0..count {
-                    let phi = 2.0 * std::f64::consts::PI * (a as f64 + turn) / count as f64;
-                    let mut x = Vector::<D>::zeros();
-                    (x[0], x[1], x[2]) = ((layer as f64 + 0.5) * dx, r * phi.cos(), r * phi.sin());
-                    let p = ParticleInit::new(x, m, BLOOD_DENSITY, h);
-                    inits.push(if r < R { p } else { p.with_status(LifeStatus::Wall) });
-                }
+        // Body-fitted: concentric rings of fluid and wall (`sphkit_geometry::pipe_rings`).
+        let mut axis = Vector::<3>::zeros();
+        axis[0] = 1.0;
+        let pipe = pipe_rings(Vector::<3>::zeros(), axis, R, lx, dx, (depth / dx).round() as usize)?;
+        for (samples, wall) in [(&pipe.fluid, false), (&pipe.wall, true)] {
+            for s in samples {
+                let x = Vector::<D>::from_fn(|k, _| s.pos[k]);
+                let p = ParticleInit::new(x, BLOOD_DENSITY * s.volume, BLOOD_DENSITY, h);
+                inits.push(if wall { p.with_status(LifeStatus::Wall) } else { p });
             }
         }
     } else {
