@@ -41,7 +41,7 @@ pub fn oriented_lattice<const D: usize>(
 ) -> Result<Vec<Vector<D>>> {
     positive("lattice spacing", dx)?;
     let off = (axes.transpose() * axes - Tensor::<D>::identity()).abs().max();
-    if !(off <= 1e-9) {
+    if off.is_nan() || off > 1e-9 {
         return Err(SphError::param("lattice axes (|AᵀA − I|)", off, "the axes must be orthonormal"));
     }
     if let Some(&e) = extent.iter().find(|e| !(e.is_finite() && **e >= 0.0)) {
