@@ -186,7 +186,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let geometry = if args.stl.is_empty() {
         carotid::Geometry::idealised()
     } else {
-        let mesh = sphkit::mesh::TriMesh::read_stl_files(&args.stl)?;
+        let mesh = sphkit_geometry::mesh::TriMesh::read_stl_files(&args.stl)?;
         let g = carotid::Geometry::from_mesh(mesh)?;
         println!(
             "  vessel from {}: inlet radius {:.2} mm, outlets {}, apex probe at {:.2?}",

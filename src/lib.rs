@@ -30,7 +30,6 @@ pub mod error;
 pub mod geometry;
 pub mod kernel;
 pub mod material;
-pub mod mesh;
 pub mod neighbour;
 pub mod output;
 pub mod particles;

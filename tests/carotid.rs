@@ -101,7 +101,7 @@ fn stl_round_trip_gives_the_same_vessel() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("carotid.stl");
     ideal.to_mesh(0.5).unwrap().write_stl(&path).unwrap();
-    let mesh = sphkit::mesh::TriMesh::read_stl(&path).unwrap();
+    let mesh = sphkit_geometry::mesh::TriMesh::read_stl(&path).unwrap();
     std::fs::remove_dir_all(&dir).ok();
     assert_eq!(mesh.patches(), ["wall", "inlet", "outlet_ICA", "outlet_ECA"]);
     let g = carotid::Geometry::from_mesh(mesh).unwrap();
@@ -160,7 +160,7 @@ fn mesh_with_unknown_or_missing_patches_is_refused() {
                 (if n == from { to.to_string() } else { n.clone() }, tris)
             })
             .collect();
-        carotid::Geometry::from_mesh(sphkit::mesh::TriMesh::new(patches).unwrap())
+        carotid::Geometry::from_mesh(sphkit_geometry::mesh::TriMesh::new(patches).unwrap())
     };
     assert!(matches!(rename("outlet_ECA", "ECA"), Err(sphkit::SphError::UnknownName { .. })));
     assert!(matches!(rename("inlet", "outlet_CCA"), Err(sphkit::SphError::IncompatibleBoundary { .. })));

@@ -3,12 +3,12 @@
 //! spacing are in `setup_consistency.rs`.
 
 use sphkit::geometry::lattice;
-use sphkit::mesh::TriMesh;
 use sphkit::{
     LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, SphError, Vector,
 };
 use sphkit_boundaries::profiles::{self, VelocityFn};
 use sphkit_boundaries::{Inlet, Lifecycle, Outlet};
+use sphkit_geometry::mesh::TriMesh;
 use sphkit_kernels::{CubicSpline, WendlandC2};
 use sphkit_materials::{JaumannElastic, NewtonianFluid, ViscousForm};
 

@@ -10,10 +10,10 @@
 #![allow(dead_code)]
 
 use sphkit::geometry::lattice;
-use sphkit::mesh::{TriMesh, Triangle};
 use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SphError, Vector};
 use sphkit_boundaries::profiles::{VelocityFn, Womersley, WomersleyGeometry};
 use sphkit_boundaries::{Inlet, Lifecycle, LifecycleStats, Outlet};
+use sphkit_geometry::mesh::{TriMesh, Triangle};
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::{GeneralisedNewtonian, JaumannElastic, NewtonianFluid, ShearViscosity};
 use std::f64::consts::PI;
@@ -265,7 +265,7 @@ impl Geometry {
             })
         };
         let (lo, hi) = self.bounds(margin);
-        let tris = sphkit::mesh::triangulate_implicit(closed, lo, hi, spacing);
+        let tris = sphkit_geometry::mesh::triangulate_implicit(closed, lo, hi, spacing);
         let mut patches: Vec<(String, Vec<Triangle>)> = vec![("wall".into(), Vec::new()), ("inlet".into(), Vec::new())];
         patches.extend(self.outlet_names.iter().map(|n| (format!("outlet_{n}"), Vec::new())));
         for t in tris {

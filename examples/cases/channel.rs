@@ -10,11 +10,12 @@
 #![allow(dead_code)]
 
 use sphkit::nalgebra::Rotation2;
-use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};
+use sphkit::{LifeStatus, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};
 use sphkit_boundaries::profiles::{self, VelocityFn};
 use sphkit_boundaries::{
     BirthPlane, DeathPlane, Inlet, Lifecycle, LifecycleStats, Outlet, Periodic, Planes, PlanesStats,
 };
+use sphkit_geometry::{Channel, Resolution};
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::NewtonianFluid;
 use std::sync::{Arc, Mutex};
@@ -160,38 +161,22 @@ pub fn build(cfg: &Config, strategy: Strategy) -> Result<(Simulation<2, QuinticS
 /// Poiseuille flow by a body force whatever the flow's velocity).
 pub fn build_with(cfg: &Config, strategy: Strategy, flow: &Flow) -> Result<(Simulation<2, QuinticSpline>, Stats)> {
     let dx = cfg.dx();
-    let h = dx;
     let rho0 = 1.0;
-    let m = rho0 * dx * dx;
-    let n_len = (cfg.length / dx).round() as usize;
-    let length = n_len as f64 * dx;
-    let across: Vec<f64> = (0..cfg.n_across).map(|j| -0.5 * W + (j as f64 + 0.5) * dx).collect();
-    let mut inits = Vec::new();
-    let fluid = |s: f64, n: f64| ParticleInit::new(cfg.to_space(s, n), m, rho0, h);
-    let moving = |s: f64, n: f64| {
-        let x = cfg.to_space(s, n);
-        fluid(s, n).with_velocity((flow.velocity)(&x, 0.0))
-    };
+    let res = Resolution::<2>::new(dx, dx, rho0)?;
+    let length = (cfg.length / dx).round() * dx;
+    let channel = Channel::new(Vector::<2>::zeros(), cfg.dir(), length, W)?;
     let periodic = strategy == Strategy::Periodic;
-    // Inflow/outflow strategies: new-born column at s = dx/2, mothers behind, fluid after.
-    let first = if periodic { 0 } else { 1 };
+    // Inflow/outflow strategies: the new-borns take the first column, the fluid the rest; the
+    // walls run on past both ends for the mothers and the outlet's kernel support.
+    let mut inits = Vec::new();
     if !cfg.empty || periodic {
-        for i in first..n_len {
-            for &n in &across {
-                inits.push(moving((i as f64 + 0.5) * dx, n));
-            }
+        let from = if periodic { 0.0 } else { dx };
+        for x in channel.fluid(dx, from, length)? {
+            inits.push(res.fluid(x).with_velocity((flow.velocity)(&x, 0.0)));
         }
     }
-    // Walls along the whole channel, extended past both ends for the inlet and outlet regions.
-    let (w_lo, w_hi) = if periodic { (0, n_len as i64) } else { (-(LAYERS as i64), n_len as i64 + LAYERS as i64) };
-    for i in w_lo..w_hi {
-        for k in 0..LAYERS {
-            for side in [-1.0, 1.0] {
-                let n = side * (0.5 * W + (k as f64 + 0.5) * dx);
-                inits.push(fluid((i as f64 + 0.5) * dx, n).with_status(LifeStatus::Wall));
-            }
-        }
-    }
+    let extend = if periodic { 0.0 } else { LAYERS as f64 * dx };
+    inits.extend(channel.walls(dx, LAYERS, extend)?.iter().map(|s| res.wall(s.pos)));
     let velocity = flow.velocity.clone();
     let builder_boundary: Option<Box<dyn sphkit::Boundary<2>>>;
     let mut stats = Stats::None;
@@ -211,30 +196,9 @@ pub fn build_with(cfg: &Config, strategy: Strategy, flow: &Flow) -> Result<(Simu
             builder_boundary = Some(Box::new(Periodic::along(0, 0.0, length)?));
         }
         Strategy::Planes | Strategy::Lifecycle => {
-            for &n in &across {
-                let x0 = cfg.to_space(0.5 * dx, n);
-                inits.push(
-                    ParticleInit::new(x0, m, rho0, h)
-                        .with_status(LifeStatus::NewBorn)
-                        .with_velocity(velocity(&x0, 0.0))
-                        .with_group(0),
-                );
-            }
-            // Mothers: LAYERS columns behind the new-borns. Their h sets the birth spacing:
-            // the nearest is dx behind, so h_m = (dx + dx) / support.
-            let h_m = Lifecycle::<2>::mother_h_for_spacing(dx, dx, 3.0);
-            for k in 0..LAYERS {
-                for &n in &across {
-                    let x = cfg.to_space(-(k as f64 + 0.5) * dx, n);
-                    inits.push(ParticleInit::new(x, m, rho0, h_m).with_status(LifeStatus::Mother).with_group(0));
-                }
-            }
+            inits.extend(channel.inlet(dx)?.inlet(&res, 0, &QuinticSpline, &velocity));
             if strategy == Strategy::Lifecycle {
-                // Killers: one column at the outlet, small h so that they form a thin barrier.
-                for &n in &across {
-                    let x = cfg.to_space(length, n);
-                    inits.push(ParticleInit::new(x, m, rho0, 0.3 * dx).with_status(LifeStatus::Killer).with_group(1));
-                }
+                inits.extend(channel.outlet(dx)?.outlet(&res, 1));
                 let lc = Lifecycle::new()
                     .inlet(0, Inlet::new("inlet", velocity.clone(), rho0))
                     .outlet(1, Outlet::new("outlet").with_pressure(flow.background));

@@ -7,9 +7,10 @@
 #![allow(dead_code)]
 
 use sphkit::geometry::lattice;
-use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, Vector};
+use sphkit::{Particles, Result, Simulation, SimulationBuilder, Vector};
 use sphkit_boundaries::profiles::{self, VelocityFn};
 use sphkit_boundaries::{Inlet, Lifecycle, LifecycleStats, Outlet};
+use sphkit_geometry::{Opening, Resolution};
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::NewtonianFluid;
 use std::sync::{Arc, Mutex};
@@ -89,50 +90,27 @@ pub fn build_with(
 ) -> Result<(Simulation<3, QuinticSpline>, Arc<Mutex<LifecycleStats>>)> {
     let dx = R / n_radius as f64;
     let (h, rho0) = (dx, 1.0);
-    let m = rho0 * dx.powi(3);
     let layers = 3.0 * dx;
     let n_len = (length / dx).round();
     let length = n_len * dx;
     let velocity = flow.velocity.clone();
-    let h_m = Lifecycle::<3>::mother_h_for_spacing(dx, dx, 3.0);
+    let res = Resolution::<3>::new(dx, h, rho0)?;
     let mut inits = Vec::new();
     let b = R + layers;
+    // Walls and fluid cut from the lattice; the first layer of the lumen is the new-borns'.
     for x in lattice(Vector::<3>::new(-layers, -b, -b), Vector::<3>::new(length + layers, b, b), dx) {
         let r = radius(&x);
         if r >= R {
             if r < R + layers {
-                inits.push(ParticleInit::new(x, m, rho0, h).with_status(LifeStatus::Wall));
+                inits.push(res.wall(x));
             }
-        } else if x[0] < 0.0 {
-            inits.push(ParticleInit::new(x, m, rho0, h_m).with_status(LifeStatus::Mother).with_group(0));
-        } else if x[0] < dx {
-            inits.push(
-                ParticleInit::new(x, m, rho0, h)
-                    .with_status(LifeStatus::NewBorn)
-                    .with_velocity(velocity(&x, 0.0))
-                    .with_group(0),
-            );
-        } else if x[0] < length && !empty {
-            inits.push(ParticleInit::new(x, m, rho0, h).with_velocity(velocity(&x, 0.0)));
+        } else if x[0] >= dx && x[0] < length && !empty {
+            inits.push(res.fluid(x).with_velocity(velocity(&x, 0.0)));
         }
     }
-    // Killers on the outlet disc: at the lattice positions of the cross-section, plus a ring
-    // half a spacing inside the wall so that fluid drifting between the outermost lanes and the
-    // wall cannot slip past the barrier.
-    let h_k = 0.3 * dx;
-    for x in lattice(Vector::<3>::new(length, -R, -R), Vector::<3>::new(length + dx, R, R), dx) {
-        if radius(&x) < R {
-            let x = Vector::<3>::new(length, x[1], x[2]);
-            inits.push(ParticleInit::new(x, m, rho0, h_k).with_status(LifeStatus::Killer).with_group(1));
-        }
-    }
-    let ring = R - 0.5 * dx;
-    let n_ring = (2.0 * std::f64::consts::PI * ring / (0.5 * dx)).ceil() as usize;
-    for k in 0..n_ring {
-        let a = 2.0 * std::f64::consts::PI * k as f64 / n_ring as f64;
-        let x = Vector::<3>::new(length, ring * a.cos(), ring * a.sin());
-        inits.push(ParticleInit::new(x, m, rho0, h_k).with_status(LifeStatus::Killer).with_group(1));
-    }
+    let axis = Vector::<3>::new(1.0, 0.0, 0.0);
+    inits.extend(Opening::disc(Vector::<3>::zeros(), axis, R, dx)?.inlet(&res, 0, &QuinticSpline, &velocity));
+    inits.extend(Opening::disc(axis * length, axis, R, dx)?.outlet(&res, 1));
     let lc = Lifecycle::new()
         .inlet(0, Inlet::new("inlet", velocity, rho0))
         .outlet(1, Outlet::new("outlet").with_pressure(flow.background));

@@ -1,14 +1,105 @@
 //! Particle set-up for sphkit, written against sphkit's public API only, as a user's crate
-//! would be: lattices in any orientation and body-fitted pipes. Each generator returns places
-//! (and, where particles stand for unequal volumes, the volume of each): the caller gives them a
-//! density, a mass (density times volume), a smoothing length and a life status.
+//! would be: lattices in any orientation, channels along any direction, walls along polylines,
+//! body-fitted pipes, shapes by their signed distance (balls, boxes, tapered tubes, vessel
+//! trees, closed STL surfaces, your own function) with their fill and wall layers, and the
+//! lifecycle's inlets and outlets built from a segment or a disc.
+//!
+//! Generators return places (and, where particles stand for unequal volumes, the volume of
+//! each, as a [`Sample`]); a [`Resolution`] (spacing, smoothing length, rest density) turns
+//! them into particles. The inlets and outlets return particles directly, since their
+//! statuses, groups and smoothing lengths belong together.
+//!
+//! A channel at 30° with a lifecycle inlet and outlet, started empty:
+//!
+//! ```
+//! use sphkit::{LifeStatus, Particles, SimulationBuilder, Vector};
+//! use sphkit_boundaries::{profiles, Inlet, Lifecycle, Outlet};
+//! use sphkit_geometry::{Channel, Resolution};
+//! use sphkit_kernels::QuinticSpline;
+//! use sphkit_materials::NewtonianFluid;
+//!
+//! # fn main() -> sphkit::Result<()> {
+//! let dx = 1.0 / 16.0;
+//! let res = Resolution::<2>::new(dx, dx, 1.0)?;
+//! let dir = Vector::<2>::new(30f64.to_radians().cos(), 30f64.to_radians().sin());
+//! let channel = Channel::new(Vector::<2>::zeros(), dir, 4.0, 1.0)?;
+//! let velocity = profiles::parabolic_channel(channel.start(), dir, 0.5, 1.0)?;
+//! let mut particles: Vec<_> = channel.walls(dx, 3, 3.0 * dx)?.iter().map(|s| res.wall(s.pos)).collect();
+//! particles.extend(channel.inlet(dx)?.inlet(&res, 0, &QuinticSpline, &velocity));
+//! particles.extend(channel.outlet(dx)?.outlet(&res, 1));
+//! let lifecycle = Lifecycle::new()
+//!     .inlet(0, Inlet::new("inlet", velocity, 1.0))
+//!     .outlet(1, Outlet::new("outlet"));
+//! let sim = SimulationBuilder::new(Particles::from_inits(particles)?, QuinticSpline)
+//!     .material(NewtonianFluid::new(1.0, 10.0, 0.1)?)
+//!     .boundary(lifecycle)
+//!     .build()?;
+//! assert_eq!(sim.particles().count_status(LifeStatus::NewBorn), 16);
+//! # Ok(())
+//! # }
+//! ```
 
 #![warn(missing_docs)]
 
 use std::f64::consts::PI;
 
 use sphkit::geometry::lattice;
-use sphkit::{Result, SphError, Tensor, Vector};
+use sphkit::{LifeStatus, ParticleInit, Result, SphError, Tensor, Vector};
+
+mod channel;
+pub mod mesh;
+mod openings;
+
+pub mod shapes;
+mod walls;
+
+pub use channel::Channel;
+pub use openings::{Opening, KILLER_H};
+
+pub use shapes::{fill, wall_shell, Ball, Cuboid, Implicit, Shape, TaperedTube, Union};
+pub use walls::{polyline_wall, Side};
+
+/// What turns places into particles: the spacing `dx` (each particle at a lattice site stands
+/// for `dx^D`), the smoothing length `h` and the rest density `rho0`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Resolution<const D: usize> {
+    /// Particle spacing.
+    pub dx: f64,
+    /// Smoothing length.
+    pub h: f64,
+    /// Rest density.
+    pub rho0: f64,
+}
+
+impl<const D: usize> Resolution<D> {
+    /// Spacing, smoothing length and rest density, each finite and positive.
+    pub fn new(dx: f64, h: f64, rho0: f64) -> Result<Self> {
+        positive("particle spacing", dx)?;
+        positive("smoothing length", h)?;
+        positive("rest density", rho0)?;
+        Ok(Self { dx, h, rho0 })
+    }
+
+    /// Mass of a particle at a lattice site: `rho0 · dx^D`.
+    pub fn mass(&self) -> f64 {
+        self.rho0 * self.dx.powi(D as i32)
+    }
+
+    /// A fluid (adult) particle at rest at `pos`, of the lattice mass.
+    pub fn fluid(&self, pos: Vector<D>) -> ParticleInit<D> {
+        ParticleInit::new(pos, self.mass(), self.rho0, self.h)
+    }
+
+    /// A wall particle at `pos`, of the lattice mass.
+    pub fn wall(&self, pos: Vector<D>) -> ParticleInit<D> {
+        self.fluid(pos).with_status(LifeStatus::Wall)
+    }
+
+    /// A fluid particle for a sample: its mass `rho0` times the sample's volume.
+    pub fn sample(&self, s: &Sample<D>) -> ParticleInit<D> {
+        ParticleInit::new(s.pos, self.rho0 * s.volume, self.rho0, self.h)
+    }
+}
 
 /// A particle's place and the volume it stands for (its mass is the density times it).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -12,8 +12,8 @@ use std::collections::HashMap;
 use std::io::Write;
 use std::path::Path;
 
-use crate::dim::Vector;
-use crate::error::{Result, SphError};
+use sphkit::Vector;
+use sphkit::{Result, SphError};
 
 /// A triangle by its three corners.
 pub type Triangle = [Vector<3>; 3];
