@@ -6,8 +6,8 @@ use sphkit::{Boundary, LifeStatus, Particles, PeriodicBox, Result, SphError, Vec
 /// strategy declares them and checks the set-up: the box must be at least two interaction radii
 /// long on each periodic axis, every particle must start inside it, and the cross-sections at the
 /// two ends of each periodic axis must match (every particle within one interaction radius of
-/// one face has a counterpart of the same kind, wall or not, at the same transverse position near
-/// the other), since a periodic boundary connects inlet to outlet.
+/// one face has a counterpart of the same kind, wall or not, within half a smoothing length of
+/// its transverse position near the other), since a periodic boundary connects inlet to outlet.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Periodic<const D: usize> {
     bx: PeriodicBox<D>,
@@ -68,7 +68,9 @@ impl<const D: usize> Periodic<D> {
             return Ok(());
         }
         let (pos, status) = (particles.pos(), particles.status());
-        let tol = 0.25 * particles.alive_indices().map(|i| particles.h()[i]).fold(f64::INFINITY, f64::min);
+        // Half a smoothing length: a lattice matches to rounding, a packed pipe (its particles
+        // wherever the packing left them, one spacing apart) within it.
+        let tol = 0.5 * particles.alive_indices().map(|i| particles.h()[i]).fold(f64::INFINITY, f64::min);
         // Transverse coordinates (on the non-wrapping axes only) and wall-ness of the particles
         // near one face, sorted by their first transverse coordinate.
         let section = |near_min: bool| -> Vec<(Vec<f64>, bool, usize)> {

@@ -49,13 +49,13 @@ use sphkit::{LifeStatus, ParticleInit, Result, SphError, Tensor, Vector};
 mod channel;
 pub mod mesh;
 mod openings;
-
+mod packing;
 pub mod shapes;
 mod walls;
 
 pub use channel::Channel;
 pub use openings::{Opening, KILLER_H};
-
+pub use packing::{Packed, Packing};
 pub use shapes::{fill, wall_shell, Ball, Cuboid, Implicit, Shape, TaperedTube, Union};
 pub use walls::{polyline_wall, Side};
 

@@ -1,0 +1,136 @@
+//! Steady Poiseuille flow in a 3D pipe 10 particles across, periodic along its axis and driven
+//! by a body force, with its particles cut from the lattice (a staircase wall), packed
+//! (`sphkit_geometry::Packing`) and in body-fitted rings (`pipe_rings`): the packed pipe is
+//! closer to the analytic profile `u = F (R² − r²) / (4ν)` than the lattice.
+//!
+//! R = 0.5, ν = 0.1, ρ0 = 1, F = 1.6 (centreline velocity 1), c0 = 10, 12 spacings of axis,
+//! three wall layers, run to t = 5 (the slowest mode of the start-up decays as
+//! `exp(−5.78 ν t / R²)`, to 1e-5 by then).
+
+use sphkit::geometry::lattice;
+use sphkit::{LifeStatus, ParticleInit, Particles, PeriodicBox, Simulation, SimulationBuilder, SolverParams, Vector};
+use sphkit_boundaries::Periodic;
+use sphkit_geometry::{pipe_rings, Packing, Resolution, Sample, TaperedTube};
+use sphkit_kernels::QuinticSpline;
+use sphkit_materials::NewtonianFluid;
+
+const R: f64 = 0.5;
+const DX: f64 = 0.1;
+const NU: f64 = 0.1;
+const F: f64 = 1.6;
+const LX: f64 = 12.0 * DX;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Layout {
+    Lattice,
+    Packed,
+    Rings,
+}
+
+fn radius(x: &Vector<3>) -> f64 {
+    (x[1] * x[1] + x[2] * x[2]).sqrt()
+}
+
+fn exact(r: f64) -> f64 {
+    F * (R * R - r * r).max(0.0) / (4.0 * NU)
+}
+
+fn build(layout: Layout) -> Simulation<3, QuinticSpline> {
+    let axis = Vector::<3>::new(1.0, 0.0, 0.0);
+    let (fluid, wall): (Vec<Sample<3>>, Vec<Sample<3>>) = match layout {
+        Layout::Lattice => {
+            let b = R + 3.0 * DX;
+            let sites = lattice(Vector::<3>::new(0.0, -b, -b), Vector::<3>::new(LX, b, b), DX);
+            let at = |x: Vector<3>| Sample { pos: x, volume: DX.powi(3) };
+            (
+                sites.iter().filter(|x| radius(x) < R).map(|&x| at(x)).collect(),
+                sites.iter().filter(|x| radius(x) >= R && radius(x) < b).map(|&x| at(x)).collect(),
+            )
+        }
+        Layout::Packed => {
+            let tube = TaperedTube::new(-axis, axis * (LX + 1.0), R, R).unwrap();
+            let periodic = PeriodicBox {
+                min: Vector::<3>::zeros(),
+                max: Vector::<3>::new(LX, 9.0, 9.0),
+                axes: [true, false, false],
+            };
+            let res = Resolution::<3>::new(DX, DX, 1.0).unwrap();
+            let packed = Packing { periodic, ..Packing::default() }.pack(&tube, &res, &QuinticSpline).unwrap();
+            let mut fluid = packed.fluid.clone();
+            if std::env::var("NUMBER_VOLUME").is_ok() {
+                let periodic = PeriodicBox {
+                    min: Vector::<3>::zeros(),
+                    max: Vector::<3>::new(LX, 9.0, 9.0),
+                    axes: [true, false, false],
+                };
+                for s in fluid.iter_mut() {
+                    let sum: f64 = packed
+                        .fluid
+                        .iter()
+                        .chain(&packed.wall)
+                        .map(|t| sphkit::Kernel::<3>::w(&QuinticSpline, periodic.min_image(s.pos - t.pos).norm(), DX))
+                        .sum();
+                    s.volume = 1.0 / sum;
+                }
+            }
+            (fluid, packed.wall)
+        }
+        Layout::Rings => {
+            let pipe = pipe_rings(Vector::<3>::zeros(), axis, R, LX, DX, 3).unwrap();
+            (pipe.fluid, pipe.wall)
+        }
+    };
+    let init = |s: &Sample<3>| ParticleInit::new(s.pos, s.volume, 1.0, DX);
+    let inits = fluid.iter().map(init).chain(wall.iter().map(|s| init(s).with_status(LifeStatus::Wall)));
+    SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
+        .material(NewtonianFluid::new(1.0, 10.0, NU).unwrap())
+        .boundary(Periodic::along(0, 0.0, LX).unwrap())
+        .params(SolverParams { body_force: axis * F, ..Default::default() })
+        .build()
+        .unwrap()
+}
+
+/// (largest error of the mean velocity over bins one spacing wide in the distance from the
+/// wall, root-mean-square error over the particles), both over the centreline velocity 1.
+fn errors(sim: &Simulation<3, QuinticSpline>) -> (f64, f64) {
+    let p = sim.particles();
+    let bins = (R / DX).round() as usize;
+    let mut sum = vec![(0.0, 0.0, 0usize); bins];
+    let (mut sq, mut n) = (0.0, 0usize);
+    for i in p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult) {
+        let r = radius(&p.pos()[i]);
+        let (u, e) = (p.vel()[i][0], exact(r));
+        let b = ((((R - r) / DX).max(0.0)) as usize).min(bins - 1);
+        sum[b].0 += u;
+        sum[b].1 += e;
+        sum[b].2 += 1;
+        sq += (u - e).powi(2);
+        n += 1;
+    }
+    let bins: Vec<String> =
+        sum.iter().map(|b| format!("{:.3}/{:.3}", b.0 / b.2.max(1) as f64, b.1 / b.2.max(1) as f64)).collect();
+    eprintln!("  SPH/exact by bin from the wall: {}", bins.join(", "));
+    let worst = sum.iter().filter(|b| b.2 > 0).map(|b| (b.0 - b.1).abs() / b.2 as f64).fold(0.0, f64::max);
+    (worst, (sq / n as f64).sqrt())
+}
+
+#[test]
+fn a_packed_pipe_is_closer_to_poiseuille_than_the_lattice() {
+    let mut result = Vec::new();
+    for layout in [Layout::Lattice, Layout::Packed, Layout::Rings] {
+        let mut sim = build(layout);
+        sim.run_until(5.0).unwrap();
+        let (worst, rms) = errors(&sim);
+        let left = sim.fluid_outside(|x| radius(x) < R + 0.5 * DX);
+        eprintln!(
+            "{layout:?}: {} fluid, profile error {:.2} % (bins), {:.2} % (rms over particles) of the centreline velocity; {left} outside",
+            sim.particles().count_status(LifeStatus::Adult),
+            100.0 * worst,
+            100.0 * rms
+        );
+        assert_eq!(left, 0, "{layout:?}: fluid through the wall");
+        result.push((layout, worst, rms));
+    }
+    let (lattice, packed) = (result[0], result[1]);
+    assert!(packed.1 < lattice.1 && packed.2 < lattice.2, "packed {packed:?} against lattice {lattice:?}");
+}
