@@ -276,7 +276,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
             .fold(0.0, f64::max);
         println!("  largest displacement of the free wall layer: {moved:.3e} H ({:.3e} mm)", moved * step::PAPER_H_MM);
     }
-    let xr = rec.wall.reattachment();
+    let xr = rec.wall.reattachment(3);
     figures_and_csv(args, &cfg, &sim, &rec, xr)?;
 
     let xr_text = xr.map_or("none".to_string(), |x| format!("{x:.3}"));
@@ -402,7 +402,7 @@ fn figures_and_csv(
         .iter()
         .filter(|(_, v)| v.norm() > 0.0)
         .map(|(c, v)| {
-            let len = 0.9 * rec.field.cell * (v.norm() / v_max).sqrt();
+            let len = 0.9 * rec.field.cell() * (v.norm() / v_max).sqrt();
             ((c[0], c[1]), (v[0] / v.norm() * len, v[1] / v.norm() * len))
         })
         .collect();

@@ -53,9 +53,10 @@ pub use material::{shear_rate, LocalFlow, Material, MaterialKind};
 pub use neighbour::{BruteForce, CellList, KdTreeSearch, NeighbourList, NeighbourSearch};
 pub use particles::{ParticleFields, ParticleInit, Particles};
 pub use solver::{
-    ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, HourglassControl, MorrisViscosity,
-    OptionalTerm, ParticleShifting, RegionAverage, RepulsionStrength, Section, ShepardFilter, Simulation,
-    SimulationBuilder, SolverParams, SummationDensity, Terms, Timings, WallContinuity, WallRepulsion, WallViscosity,
+    ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, GridAverage, HourglassControl,
+    MorrisViscosity, NearWallAverage, OptionalTerm, ParticleShifting, RegionAverage, RepulsionStrength, Section,
+    ShepardFilter, Simulation, SimulationBuilder, SolverParams, SummationDensity, Terms, Timings, WallContinuity,
+    WallRepulsion, WallViscosity,
 };
 pub use status::LifeStatus;
 pub use terms::{PairContext, PairForce, PairGeometry};

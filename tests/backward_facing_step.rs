@@ -14,7 +14,7 @@ fn run_re_100() -> &'static (step::Config, step::Records, f64) {
         let cfg = step::Config::new(100.0);
         let mut sim = step::build(&cfg).unwrap();
         let rec = step::run(&cfg, &mut sim, 0.25, |_| Ok(())).unwrap();
-        let xr = rec.wall.reattachment().expect("no recirculation behind the step");
+        let xr = rec.wall.reattachment(3).expect("no recirculation behind the step");
         println!("Re 100: x_r/h = {xr:.3} (Erturk {})", step::erturk(100.0).unwrap());
         (cfg, rec, xr)
     })

@@ -2,10 +2,15 @@
 //!
 //! A uniform flow through a lattice gives its flux `U L` exactly (to the weight's 5e-4) wherever
 //! the section's plane lies and whatever the smoothing length; in steady plane Poiseuille flow
-//! the flux is `2/3 v0 L` and the velocity probes follow the parabola.
+//! the flux is `2/3 v0 L` and the velocity probes follow the parabola. The near-wall average
+//! finds where an analytic near-wall velocity changes sign, and the grid average gives a
+//! linear field's value at its cells' centres, over time.
 
 use sphkit::geometry::lattice;
-use sphkit::{LifeStatus, ParticleInit, Particles, Section, Simulation, SimulationBuilder, SolverParams, Vector};
+use sphkit::{
+    GridAverage, LifeStatus, NearWallAverage, ParticleInit, Particles, Section, Simulation, SimulationBuilder,
+    SolverParams, Vector,
+};
 use sphkit_boundaries::Periodic;
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::NewtonianFluid;
@@ -130,4 +135,66 @@ fn a_region_and_time_average_of_steady_poiseuille_flow() {
     let e = whole.sample(&sim, |x| x[1] > 2.0 * width).unwrap_err();
     assert!(matches!(e, sphkit::SphError::Empty(_)), "{e}");
     assert_eq!(whole.samples(), 4);
+}
+
+/// A box of fluid on a lattice moving with the velocity field `u`, nothing stepped.
+fn moving_box(l: (f64, f64), dx: f64, u: impl Fn(&Vector<2>) -> Vector<2>) -> Simulation<2, QuinticSpline> {
+    let inits = lattice(v(0.0, 0.0), v(l.0, l.1), dx)
+        .into_iter()
+        .map(|x| ParticleInit::new(x, RHO0 * dx * dx, RHO0, dx).with_velocity(u(&x)));
+    SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
+        .material(NewtonianFluid::new(RHO0, 10.0, 0.0).unwrap())
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn the_near_wall_average_finds_where_the_wall_flow_turns_forward() {
+    // Backward flow along the wall y = 0 up to x = 1.3, forward beyond it, a corner eddy's
+    // weak forward flow before x = 0.2 (passed over: it is upstream of the core), and a flow
+    // above the band that must not count.
+    let dx = 0.05;
+    let u = |x: &Vector<2>| {
+        let along =
+            if x[0] < 0.2 { 0.05 * (x[0] - 0.1).abs() } else { -(std::f64::consts::PI * (x[0] - 0.2) / 1.1).sin() };
+        v(if x[1] < dx { along } else { 7.0 }, 0.3)
+    };
+    let sim = moving_box((2.0, 0.5), dx, u);
+    let mut wall = NearWallAverage::new(v(0.0, 0.0), v(1.0, 0.0), v(0.0, 1.0), dx, dx, 2.0).unwrap();
+    wall.sample(&sim);
+    wall.sample(&sim);
+    let prof = wall.profile();
+    assert_eq!(prof.len(), 40);
+    for (x, m) in &prof {
+        assert!((m - u(&v(*x, 0.5 * dx))[0]).abs() < 1e-12, "at {x}: {m}");
+    }
+    // The sine's zero at 1.3 lies on a bin edge: the bins either side are its mirror images,
+    // and so are their running means; the crossing is exact.
+    let xr = wall.reattachment(3).unwrap();
+    assert!((xr - 1.3).abs() < 1e-9, "{xr}");
+    // Nothing backward: no reattachment.
+    let forward = moving_box((2.0, 0.5), dx, |_| v(1.0, 0.0));
+    let mut none = NearWallAverage::new(v(0.0, 0.0), v(1.0, 0.0), v(0.0, 1.0), dx, dx, 2.0).unwrap();
+    none.sample(&forward);
+    assert_eq!(none.reattachment(3), None);
+    assert!(NearWallAverage::new(v(0.0, 0.0), v(0.0, 0.0), v(0.0, 1.0), dx, dx, 2.0).is_err());
+}
+
+#[test]
+fn the_grid_average_of_a_linear_field_is_its_value_at_the_cell_centres() {
+    // A rigid rotation about (0.5, 0.5), then the same rotation reversed and doubled: the time
+    // mean is the rotation at −1/2 of the first's rate.
+    let dx = 0.025;
+    let rot = |w: f64| move |x: &Vector<2>| v(-w * (x[1] - 0.5), w * (x[0] - 0.5));
+    let (a, b) = (moving_box((1.0, 1.0), dx, rot(1.0)), moving_box((1.0, 1.0), dx, rot(-2.0)));
+    let mut grid = GridAverage::new(v(0.0, 0.0), v(1.0, 1.0), 0.1).unwrap();
+    grid.sample(&a);
+    grid.sample(&b);
+    assert_eq!(grid.shape(), [10, 10]);
+    let cells = grid.cells();
+    assert_eq!(cells.len(), 100);
+    for (c, m) in &cells {
+        assert!((m - rot(-0.5)(c)).norm() < 1e-12, "at {c:?}: {m:?}");
+    }
+    assert!(GridAverage::new(v(0.0, 0.0), v(1.0, 0.0), 0.1).is_err());
 }

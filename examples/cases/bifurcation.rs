@@ -5,11 +5,12 @@
 #![allow(dead_code)]
 
 use sphkit::geometry::lattice;
-use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};
+use sphkit::{Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};
 use sphkit_boundaries::profiles;
 use sphkit_boundaries::{
     BirthPlane, DeathPlane, Inlet, Lifecycle, LifecycleStats, Outlet, Periodic, Planes, PlanesStats,
 };
+use sphkit_geometry::{Opening, Resolution};
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::NewtonianFluid;
 use std::sync::{Arc, Mutex};
@@ -92,8 +93,8 @@ pub enum Stats {
 /// Builds the empty bifurcation with the given outflow treatment.
 pub fn build(n_across: usize, outflow: Outflow) -> Result<(Simulation<2, QuinticSpline>, Stats)> {
     let dx = W / n_across as f64;
-    let (h, rho0) = (dx, 1.0);
-    let m = rho0 * dx * dx;
+    let rho0 = 1.0;
+    let res = Resolution::<2>::new(dx, dx, rho0)?;
     let ext = LAYERS * dx;
     let mut inits = Vec::new();
     let velocity = profiles::parabolic_channel(Vector::<2>::zeros(), Vector::<2>::new(1.0, 0.0), 0.5 * W, U_MAX)?;
@@ -102,39 +103,21 @@ pub fn build(n_across: usize, outflow: Outflow) -> Result<(Simulation<2, Quintic
     for x in lattice(lo, hi, dx) {
         let open = in_parent(&x, 0.0, -ext) || in_daughter(&x, 0.0, ext).is_some();
         let band = in_parent(&x, ext, -ext) || in_daughter(&x, ext, ext).is_some();
-        if open {
-            if x[0] < 0.0 {
-                let h_m = Lifecycle::<2>::mother_h_for_spacing(dx, dx, 3.0);
-                inits.push(ParticleInit::new(x, m, rho0, h_m).with_status(LifeStatus::Mother).with_group(0));
-            } else if x[0] < dx {
-                inits.push(
-                    ParticleInit::new(x, m, rho0, h)
-                        .with_status(LifeStatus::NewBorn)
-                        .with_velocity(velocity(&x, 0.0))
-                        .with_group(0),
-                );
-            }
-        } else if band {
-            inits.push(ParticleInit::new(x, m, rho0, h).with_status(LifeStatus::Wall));
+        // The lumen starts empty; its walls run on past the inlet around the mothers.
+        if band && !open {
+            inits.push(res.wall(x));
         }
     }
+    let inlet = Opening::segment(Vector::<2>::zeros(), Vector::<2>::new(1.0, 0.0), 0.5 * W, dx)?;
+    inits.extend(inlet.inlet(&res, 0, &QuinticSpline, &velocity));
     let params = SolverParams { sort_every: 25, ..Default::default() };
     let repulsion = sphkit::WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(U_MAX * U_MAX), cutoff: 1.0 };
     let fluid = NewtonianFluid::new(rho0, C0, rho0 * NU)?;
     let (boundary, stats): (Box<dyn sphkit::Boundary<2>>, Stats) = match outflow {
         Outflow::Lifecycle => {
             for k in 0..2 {
-                let c = outlet_centre(k);
-                let across = Vector::<2>::new(-dir(k)[1], dir(k)[0]);
-                let n = (WD / dx).round() as i64;
-                for j in 0..n {
-                    let x = c + across * (-0.5 * WD + (j as f64 + 0.5) * dx);
-                    inits.push(
-                        ParticleInit::new(x, m, rho0, 0.3 * dx)
-                            .with_status(LifeStatus::Killer)
-                            .with_group(1 + k as u32),
-                    );
-                }
+                let outlet = Opening::segment(outlet_centre(k), dir(k), 0.5 * WD, dx)?;
+                inits.extend(outlet.outlet(&res, 1 + k as u32));
             }
             let lc = Lifecycle::new()
                 .inlet(0, Inlet::new("inlet", velocity.clone(), rho0))

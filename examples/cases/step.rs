@@ -10,7 +10,10 @@
 
 #![allow(dead_code)]
 
-use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};
+use sphkit::{
+    GridAverage, LifeStatus, NearWallAverage, ParticleInit, Particles, Result, Simulation, SimulationBuilder,
+    SolverParams, Vector,
+};
 use sphkit_boundaries::profiles::{self, VelocityFn};
 use sphkit_boundaries::{Inlet, Lifecycle, Outlet};
 use sphkit_kernels::QuinticSpline;
@@ -407,140 +410,27 @@ pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
     b.build()
 }
 
-/// Time-averaged velocity along the lower wall: `(x, mean u)` of the adults in the first row
-/// above it, binned by particle spacing from the step to the outlet.
-#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
-pub struct WallVelocity {
-    sum: Vec<f64>,
-    count: Vec<usize>,
-    dx: f64,
+/// Time-averaged velocity along the lower wall behind the step: the fluid adults within one
+/// spacing of it, in bins of one spacing from the step to the outlet.
+pub fn wall_velocity(cfg: &Config) -> Result<NearWallAverage<2>> {
+    let (x, y) = (Vector::<2>::new(1.0, 0.0), Vector::<2>::new(0.0, 1.0));
+    NearWallAverage::new(Vector::<2>::zeros(), x, y, cfg.dx(), cfg.dx(), cfg.geometry.length)
 }
 
-impl WallVelocity {
-    /// Empty average for `cfg`.
-    pub fn new(cfg: &Config) -> Self {
-        let bins = (cfg.geometry.length / cfg.dx()).round() as usize;
-        Self { sum: vec![0.0; bins], count: vec![0; bins], dx: cfg.dx() }
-    }
-
-    /// Adds the adults within one spacing of the lower wall.
-    pub fn sample(&mut self, sim: &Simulation<2, QuinticSpline>) {
-        let p = sim.particles();
-        for i in p.alive_indices() {
-            let x = p.pos()[i];
-            if p.status()[i] != LifeStatus::Adult || p.material()[i] != 0 || x[1] > self.dx || x[0] < 0.0 {
-                continue;
-            }
-            let b = ((x[0] / self.dx) as usize).min(self.sum.len() - 1);
-            self.sum[b] += p.vel()[i][0];
-            self.count[b] += 1;
-        }
-    }
-
-    /// `(x, mean u)` per bin with samples.
-    pub fn profile(&self) -> Vec<(f64, f64)> {
-        (0..self.sum.len())
-            .filter(|&b| self.count[b] > 0)
-            .map(|b| ((b as f64 + 0.5) * self.dx, self.sum[b] / self.count[b] as f64))
-            .collect()
-    }
-
-    /// Reattachment length: where the mean near-wall velocity, smoothed along the wall over the
-    /// kernel's support (a running mean over 3 spacings either side), turns from backward to
-    /// forward downstream of the core of the primary eddy (the most negative smoothed
-    /// velocity), linearly interpolated; corner eddies and noise near the step, where the
-    /// near-wall flow hovers about zero, are passed over. `None` if nothing flows backward or
-    /// the eddy reaches the outlet.
-    ///
-    /// Unsmoothed, the first sign change is biased short by the particle noise where the
-    /// backflow fades: at Re 100 (10 per h, 12–24 h/U) the bins scatter by about ±0.02 U about
-    /// a backflow of 0.03 U, and the first crossing came at 2.94 while the profile stays
-    /// negative to 3.2–3.3.
-    pub fn reattachment(&self) -> Option<f64> {
-        let raw = self.profile();
-        let half = 3;
-        let prof: Vec<(f64, f64)> = (0..raw.len())
-            .map(|k| {
-                let window = &raw[k.saturating_sub(half)..(k + half + 1).min(raw.len())];
-                (raw[k].0, window.iter().map(|p| p.1).sum::<f64>() / window.len() as f64)
-            })
-            .collect();
-        let core = prof.iter().enumerate().filter(|(_, p)| p.1 < 0.0).min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))?.0;
-        prof[core..]
-            .windows(2)
-            .find(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
-            .map(|w| w[0].0 + (w[1].0 - w[0].0) * (-w[0].1) / (w[1].1 - w[0].1))
-    }
-}
-
-/// Time-averaged velocity on a grid of square cells over the channel's bounding box.
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
-pub struct FieldAverage {
-    /// Cell size.
-    pub cell: f64,
-    /// Lower-left corner of the grid.
-    pub origin: (f64, f64),
-    /// Cells along x and y.
-    pub shape: (usize, usize),
-    sum: Vec<Vector<2>>,
-    count: Vec<usize>,
-}
-
-impl FieldAverage {
-    /// Empty average over the fluid domain of `cfg`, cells of `cell` step heights.
-    pub fn new(cfg: &Config, cell: f64) -> Self {
-        let g = cfg.geometry;
-        let shape = (((g.length + cfg.upstream()) / cell).ceil() as usize, (g.top / cell).ceil() as usize);
-        Self {
-            cell,
-            origin: (-cfg.upstream(), 0.0),
-            shape,
-            sum: vec![Vector::zeros(); shape.0 * shape.1],
-            count: vec![0; shape.0 * shape.1],
-        }
-    }
-
-    /// Adds the velocities of the adults.
-    pub fn sample(&mut self, sim: &Simulation<2, QuinticSpline>) {
-        let p = sim.particles();
-        for i in p.alive_indices() {
-            if p.status()[i] != LifeStatus::Adult || p.material()[i] != 0 {
-                continue;
-            }
-            let x = p.pos()[i];
-            let (a, b) = (((x[0] - self.origin.0) / self.cell).floor(), ((x[1] - self.origin.1) / self.cell).floor());
-            if a < 0.0 || b < 0.0 || a as usize >= self.shape.0 || b as usize >= self.shape.1 {
-                continue;
-            }
-            let k = b as usize * self.shape.0 + a as usize;
-            self.sum[k] += p.vel()[i];
-            self.count[k] += 1;
-        }
-    }
-
-    /// `(cell centre, mean velocity)` of the cells with samples.
-    pub fn cells(&self) -> Vec<(Vector<2>, Vector<2>)> {
-        (0..self.sum.len())
-            .filter(|&k| self.count[k] > 0)
-            .map(|k| {
-                let (a, b) = (k % self.shape.0, k / self.shape.0);
-                let c = Vector::<2>::new(
-                    self.origin.0 + (a as f64 + 0.5) * self.cell,
-                    self.origin.1 + (b as f64 + 0.5) * self.cell,
-                );
-                (c, self.sum[k] / self.count[k] as f64)
-            })
-            .collect()
-    }
+/// Time-averaged velocity on square cells of `cell` step heights over the channel's bounding
+/// box.
+pub fn field_average(cfg: &Config, cell: f64) -> Result<GridAverage<2>> {
+    let g = cfg.geometry;
+    GridAverage::new(Vector::<2>::new(-cfg.upstream(), 0.0), Vector::<2>::new(g.length + cfg.upstream(), g.top), cell)
 }
 
 /// What a step run records.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Records {
     /// Time-averaged near-wall velocity.
-    pub wall: WallVelocity,
+    pub wall: NearWallAverage<2>,
     /// Time-averaged velocity field.
-    pub field: FieldAverage,
+    pub field: GridAverage<2>,
     /// `(t, p)` at the step edge (the corner `(0, 1)`), every sample.
     pub edge_pressure: Vec<(f64, f64)>,
     /// `(t, fluid particles)` every sample.
@@ -601,8 +491,8 @@ pub fn run_resumable<U: serde::Serialize + serde::de::DeserializeOwned>(
     mut on_sample: impl FnMut(&Simulation<2, QuinticSpline>, &mut U) -> Result<()>,
 ) -> Result<Records> {
     let mut rec = Records {
-        wall: WallVelocity::new(cfg),
-        field: FieldAverage::new(cfg, 0.25),
+        wall: wall_velocity(cfg)?,
+        field: field_average(cfg, 0.25)?,
         edge_pressure: Vec::new(),
         fluid: Vec::new(),
     };

@@ -40,7 +40,7 @@ pub use params::{
     OptionalTerm, ParticleShifting, RepulsionStrength, ShepardFilter, SolverParams, SummationDensity, Terms,
     WallContinuity, WallRepulsion, WallViscosity,
 };
-pub use probes::{RegionAverage, Section};
+pub use probes::{GridAverage, NearWallAverage, RegionAverage, Section};
 
 use std::time::{Duration, Instant};
 

@@ -50,6 +50,13 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         matches!(p.status()[i], LifeStatus::Adult | LifeStatus::NewBorn) && !self.mat[p.material()[i]].solid
     }
 
+    /// Whether slot `i` is an adult of a fluid material: the developed flow, without the
+    /// prescribed velocity of new-borns.
+    fn fluid_adult(&self, i: usize) -> bool {
+        let p = &self.particles;
+        p.status()[i] == LifeStatus::Adult && !self.mat[p.material()[i]].solid
+    }
+
     /// The Shepard average `Σ f_i W_i / Σ W_i` of `f` over the flow's particles whose support
     /// reaches `x`; `None` where none does.
     fn shepard<T>(&self, x: &Vector<D>, zero: T, f: impl Fn(usize) -> T) -> Option<T>
@@ -198,5 +205,178 @@ impl<const D: usize> RegionAverage<D> {
 impl<const D: usize> Default for RegionAverage<D> {
     fn default() -> Self {
         Self::new()
+    }
+}
+
+/// The fluid's velocity along a wall, averaged over time in bins along it: the near-wall
+/// velocity from which a separated flow's reattachment point is read (Armaly et al. 1983; the
+/// backward-facing step).
+///
+/// The wall is the line (or plane) through `origin` with unit tangent `along` and unit normal
+/// `into` pointing into the fluid; each [`NearWallAverage::sample`] adds the velocity along
+/// `along` of the fluid adults within `band` of the wall, in bins `bin` wide from `origin`
+/// (those beyond the last bin count in it).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct NearWallAverage<const D: usize> {
+    origin: Vector<D>,
+    along: Vector<D>,
+    into: Vector<D>,
+    band: f64,
+    bin: f64,
+    sum: Vec<f64>,
+    count: Vec<usize>,
+}
+
+impl<const D: usize> NearWallAverage<D> {
+    /// Bins over `length` along the wall; refused for non-finite vectors, zero directions, or a
+    /// band, bin or length that is not finite and > 0.
+    pub fn new(origin: Vector<D>, along: Vector<D>, into: Vector<D>, band: f64, bin: f64, length: f64) -> Result<Self> {
+        if let Some(c) = origin.iter().find(|c| !c.is_finite()) {
+            return Err(SphError::param("near-wall probe origin", *c, "must be finite"));
+        }
+        for (name, v) in [
+            ("near-wall probe band", band),
+            ("near-wall probe bin", bin),
+            ("near-wall probe length", length),
+            ("near-wall probe tangent (length)", along.norm()),
+            ("near-wall probe normal (length)", into.norm()),
+        ] {
+            crate::error::check_positive(name, v)?;
+        }
+        let bins = ((length / bin).round() as usize).max(1);
+        Ok(Self {
+            origin,
+            along: along.normalize(),
+            into: into.normalize(),
+            band,
+            bin,
+            sum: vec![0.0; bins],
+            count: vec![0; bins],
+        })
+    }
+
+    /// Adds the present velocities of `sim`'s fluid adults within the band.
+    pub fn sample<K: Kernel<D>>(&mut self, sim: &Simulation<D, K>) {
+        let p = sim.particles();
+        for i in p.alive_indices().filter(|&i| sim.fluid_adult(i)) {
+            let d = p.pos()[i] - self.origin;
+            let (s, n) = (d.dot(&self.along), d.dot(&self.into));
+            if n > self.band || s < 0.0 {
+                continue;
+            }
+            let b = ((s / self.bin) as usize).min(self.sum.len() - 1);
+            self.sum[b] += p.vel()[i].dot(&self.along);
+            self.count[b] += 1;
+        }
+    }
+
+    /// `(distance along the wall of the bin's centre, mean velocity)` per bin with samples.
+    pub fn profile(&self) -> Vec<(f64, f64)> {
+        (0..self.sum.len())
+            .filter(|&b| self.count[b] > 0)
+            .map(|b| ((b as f64 + 0.5) * self.bin, self.sum[b] / self.count[b] as f64))
+            .collect()
+    }
+
+    /// Reattachment: where the mean near-wall velocity, smoothed along the wall by a running
+    /// mean over `half` bins either side, turns from backward to forward downstream of the core
+    /// of the eddy (the most negative smoothed velocity), linearly interpolated. Corner eddies
+    /// and noise upstream of the core, where the near-wall flow hovers about zero, are passed
+    /// over. `None` if nothing flows backward or the eddy reaches the last bin.
+    ///
+    /// Unsmoothed, the first sign change is biased short by the particle noise where the
+    /// backflow fades: behind a step at Re 100 (10 particles per step height, averaged over
+    /// 12–24 h/U) the bins scatter by about ±0.02 U about a backflow of 0.03 U, and the first
+    /// crossing came at 2.94 h while the profile stays negative to 3.2–3.3 h; the backward-facing
+    /// step example smooths over 3 bins, the quintic kernel's support.
+    pub fn reattachment(&self, half: usize) -> Option<f64> {
+        let raw = self.profile();
+        let prof: Vec<(f64, f64)> = (0..raw.len())
+            .map(|k| {
+                let window = &raw[k.saturating_sub(half)..(k + half + 1).min(raw.len())];
+                (raw[k].0, window.iter().map(|p| p.1).sum::<f64>() / window.len() as f64)
+            })
+            .collect();
+        let core = prof.iter().enumerate().filter(|(_, p)| p.1 < 0.0).min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))?.0;
+        prof[core..]
+            .windows(2)
+            .find(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
+            .map(|w| w[0].0 + (w[1].0 - w[0].0) * (-w[0].1) / (w[1].1 - w[0].1))
+    }
+}
+
+/// The fluid's velocity averaged over time on a grid of cubic (square in 2D) cells: each
+/// [`GridAverage::sample`] adds the velocity of every fluid adult to its cell, and a cell's mean
+/// is over all that it received. For maps of a mean flow (streamlines of the eddies behind a
+/// step, say).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct GridAverage<const D: usize> {
+    origin: Vector<D>,
+    cell: f64,
+    // A Vec, not an array: serde has no impls for arrays of generic length.
+    shape: Vec<usize>,
+    sum: Vec<Vector<D>>,
+    count: Vec<usize>,
+}
+
+impl<const D: usize> GridAverage<D> {
+    /// Cells of `cell` from `origin` covering `extent`; refused for a non-finite origin or a
+    /// cell or extent that is not finite and > 0.
+    pub fn new(origin: Vector<D>, extent: Vector<D>, cell: f64) -> Result<Self> {
+        if let Some(c) = origin.iter().find(|c| !c.is_finite()) {
+            return Err(SphError::param("grid average origin", *c, "must be finite"));
+        }
+        crate::error::check_positive("grid average cell", cell)?;
+        for e in extent.iter() {
+            crate::error::check_positive("grid average extent", *e)?;
+        }
+        let shape: Vec<usize> = (0..D).map(|k| (extent[k] / cell).ceil() as usize).collect();
+        let n = shape.iter().product();
+        Ok(Self { origin, cell, shape, sum: vec![Vector::zeros(); n], count: vec![0; n] })
+    }
+
+    /// Cells per axis.
+    pub fn shape(&self) -> [usize; D] {
+        std::array::from_fn(|k| self.shape[k])
+    }
+
+    /// Cell size.
+    pub fn cell(&self) -> f64 {
+        self.cell
+    }
+
+    /// Adds the present velocities of `sim`'s fluid adults inside the grid.
+    pub fn sample<K: Kernel<D>>(&mut self, sim: &Simulation<D, K>) {
+        let p = sim.particles();
+        'particles: for i in p.alive_indices().filter(|&i| sim.fluid_adult(i)) {
+            let x = p.pos()[i];
+            let (mut k, mut stride) = (0usize, 1usize);
+            for a in 0..D {
+                let c = ((x[a] - self.origin[a]) / self.cell).floor();
+                if c < 0.0 || c as usize >= self.shape[a] {
+                    continue 'particles;
+                }
+                k += c as usize * stride;
+                stride *= self.shape[a];
+            }
+            self.sum[k] += p.vel()[i];
+            self.count[k] += 1;
+        }
+    }
+
+    /// `(cell centre, mean velocity)` of the cells with samples, the first axis fastest.
+    pub fn cells(&self) -> Vec<(Vector<D>, Vector<D>)> {
+        (0..self.sum.len())
+            .filter(|&k| self.count[k] > 0)
+            .map(|k| {
+                let mut rest = k;
+                let centre = Vector::<D>::from_fn(|a, _| {
+                    let c = rest % self.shape[a];
+                    rest /= self.shape[a];
+                    self.origin[a] + (c as f64 + 0.5) * self.cell
+                });
+                (centre, self.sum[k] / self.count[k] as f64)
+            })
+            .collect()
     }
 }
