@@ -6,9 +6,19 @@
 //! R = 0.5, ν = 0.1, ρ0 = 1, F = 1.6 (centreline velocity 1), c0 = 10, 12 spacings of axis,
 //! three wall layers, run to t = 5 (the slowest mode of the start-up decays as
 //! `exp(−5.78 ν t / R²)`, to 1e-5 by then).
+//!
+//! And Womersley flow in the same pipes, driven by `F(t) = F0 + F1 cos ωt` at α = 2 (applied by
+//! a user's boundary that adds `F(t) dt` to the fluid's velocities each step: the engine's
+//! body force is constant), against the analytic profile over the second cycle: the packed
+//! pipe closer again.
 
 use sphkit::geometry::lattice;
-use sphkit::{LifeStatus, ParticleInit, Particles, PeriodicBox, Simulation, SimulationBuilder, SolverParams, Vector};
+use sphkit::nalgebra::Complex;
+use sphkit::{
+    Boundary, LifeStatus, ParticleInit, Particles, PeriodicBox, Simulation, SimulationBuilder, SolverParams,
+    StepContext, Vector,
+};
+use sphkit_boundaries::profiles::{Womersley, WomersleyGeometry};
 use sphkit_boundaries::Periodic;
 use sphkit_geometry::{pipe_rings, Packing, Resolution, Sample, TaperedTube};
 use sphkit_kernels::QuinticSpline;
@@ -35,7 +45,7 @@ fn exact(r: f64) -> f64 {
     F * (R * R - r * r).max(0.0) / (4.0 * NU)
 }
 
-fn build(layout: Layout) -> Simulation<3, QuinticSpline> {
+fn build(layout: Layout, pulse: Option<Pulse>) -> Simulation<3, QuinticSpline> {
     let axis = Vector::<3>::new(1.0, 0.0, 0.0);
     let (fluid, wall): (Vec<Sample<3>>, Vec<Sample<3>>) = match layout {
         Layout::Lattice => {
@@ -82,12 +92,42 @@ fn build(layout: Layout) -> Simulation<3, QuinticSpline> {
     };
     let init = |s: &Sample<3>| ParticleInit::new(s.pos, s.volume, 1.0, DX);
     let inits = fluid.iter().map(init).chain(wall.iter().map(|s| init(s).with_status(LifeStatus::Wall)));
-    SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
+    let builder = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
         .material(NewtonianFluid::new(1.0, 10.0, NU).unwrap())
-        .boundary(Periodic::along(0, 0.0, LX).unwrap())
-        .params(SolverParams { body_force: axis * F, ..Default::default() })
-        .build()
-        .unwrap()
+        .boundary(Periodic::along(0, 0.0, LX).unwrap());
+    match pulse {
+        None => builder.params(SolverParams { body_force: axis * F, ..Default::default() }),
+        Some(p) => builder.boundary(p),
+    }
+    .build()
+    .unwrap()
+}
+
+/// A body force along the axis that varies in time, `F0 + F1 cos ωt`, as a user's boundary:
+/// after each drift it adds `F(t) dt` to the fluid's velocities (first order in dt; dt/T is
+/// below 1e-3 here).
+#[derive(Debug, Clone, Copy)]
+struct Pulse {
+    f0: f64,
+    f1: f64,
+    omega: f64,
+}
+
+impl Boundary<3> for Pulse {
+    fn name(&self) -> &str {
+        "pulsatile body force"
+    }
+
+    fn after_drift(&mut self, ctx: &mut StepContext<'_, 3>) -> sphkit::Result<()> {
+        let f = self.f0 + self.f1 * (self.omega * ctx.time).cos();
+        let fields = ctx.particles.fields();
+        for (v, s) in fields.vel.iter_mut().zip(fields.status.iter()) {
+            if *s == LifeStatus::Adult {
+                v[0] += f * ctx.dt;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// (largest error of the mean velocity over bins one spacing wide in the distance from the
@@ -118,7 +158,7 @@ fn errors(sim: &Simulation<3, QuinticSpline>) -> (f64, f64) {
 fn a_packed_pipe_is_closer_to_poiseuille_than_the_lattice() {
     let mut result = Vec::new();
     for layout in [Layout::Lattice, Layout::Packed, Layout::Rings] {
-        let mut sim = build(layout);
+        let mut sim = build(layout, None);
         sim.run_until(5.0).unwrap();
         let (worst, rms) = errors(&sim);
         let left = sim.fluid_outside(|x| radius(x) < R + 0.5 * DX);
@@ -133,4 +173,49 @@ fn a_packed_pipe_is_closer_to_poiseuille_than_the_lattice() {
     }
     let (lattice, packed) = (result[0], result[1]);
     assert!(packed.1 < lattice.1 && packed.2 < lattice.2, "packed {packed:?} against lattice {lattice:?}");
+}
+
+#[test]
+fn womersley_flow_in_the_packed_and_the_lattice_pipe() {
+    // α = R √(ω/ν) = 2; the oscillating force as large as the mean.
+    let omega = 4.0 * NU / (R * R);
+    let pulse = Pulse { f0: F, f1: F, omega };
+    let exact = Womersley::from_pressure_gradient(
+        WomersleyGeometry::Pipe { radius: R },
+        NU,
+        omega,
+        F,
+        vec![Complex::new(F, 0.0)],
+    )
+    .unwrap();
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let peak = (0..64).map(|k| exact.velocity(0.0, period * k as f64 / 64.0)).fold(0.0, f64::max);
+    let mut result = Vec::new();
+    for layout in [Layout::Lattice, Layout::Packed] {
+        let mut sim = build(layout, Some(pulse));
+        // The second cycle, at 16 phases: the largest error of the bins' mean velocity.
+        let mut worst: f64 = 0.0;
+        for k in 0..=16 {
+            let t = period * (1.0 + k as f64 / 16.0);
+            sim.run_until(t).unwrap();
+            let p = sim.particles();
+            let bins = (R / DX).round() as usize;
+            let mut sum = vec![(0.0, 0.0, 0usize); bins];
+            for i in p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult) {
+                let r = radius(&p.pos()[i]);
+                let b = ((((R - r) / DX).max(0.0)) as usize).min(bins - 1);
+                sum[b].0 += p.vel()[i][0];
+                sum[b].1 += exact.velocity(r, sim.time());
+                sum[b].2 += 1;
+            }
+            let e = sum.iter().filter(|b| b.2 > 0).map(|b| (b.0 - b.1).abs() / b.2 as f64).fold(0.0, f64::max);
+            worst = worst.max(e / peak);
+        }
+        let left = sim.fluid_outside(|x| radius(x) < R + 0.5 * DX);
+        eprintln!("Womersley α = 2, {layout:?}: profile error {:.2} % of the peak {peak:.3} over the second cycle; {left} outside", 100.0 * worst);
+        assert_eq!(left, 0);
+        assert!(worst < 0.05, "{layout:?}: {worst}");
+        result.push(worst);
+    }
+    assert!(result[1] < result[0], "packed {} against lattice {}", result[1], result[0]);
 }
