@@ -35,11 +35,11 @@ mod cli;
 mod figures;
 
 use std::f64::consts::PI;
-use std::io::Write;
 
 use clap::Parser;
 use plotters::style::{BLACK, RED};
 use sphkit::geometry::lattice;
+use sphkit::output::Csv;
 use sphkit::{
     Boundary, Kernel, LifeStatus, LocalFlow, Material, MaterialKind, ParticleInit, Particles, Result, Simulation,
     SimulationBuilder, SphError, Vector,
@@ -264,14 +264,7 @@ fn run(args: &Args) -> Result<bool> {
     );
     let mut sim = build(n, args.h_factor)?;
     let mut csv = match &args.out {
-        Some(dir) => {
-            std::fs::create_dir_all(dir).map_err(|e| SphError::Output(format!("{}: {e}", dir.display())))?;
-            let path = dir.join("profiles.csv");
-            let mut f =
-                std::fs::File::create(&path).map_err(|e| SphError::Output(format!("{}: {e}", path.display())))?;
-            let _ = writeln!(f, "t,y,u_sph,u_exact");
-            Some(f)
-        }
+        Some(dir) => Some(Csv::create(dir.join("profiles.csv"), &["t", "y", "u_sph", "u_exact"])?),
         None => None,
     };
     let (mut worst, mut curves, mut dots) = (0.0f64, Vec::new(), Vec::new());
@@ -284,11 +277,14 @@ fn run(args: &Args) -> Result<bool> {
         println!("  {label:<20} max error {:.3} % of U  [{} steps]", 100.0 * err, sim.step_count());
         if let Some(f) = csv.as_mut() {
             for &(y, u) in &prof {
-                let _ = writeln!(f, "{t},{y},{u},{}", exact(y, t));
+                f.row(&[t, y, u, exact(y, t)])?;
             }
         }
         curves.push((0..=100).map(|k| k as f64 * H / 100.0).map(|y| (exact(y, t) / U, y / H)).collect::<Vec<_>>());
         dots.extend(prof.iter().map(|&(y, u)| (u / U, y / H)));
+    }
+    if let Some(f) = csv {
+        f.finish()?;
     }
     if let Some(dir) = &args.out {
         let curves: Vec<_> = curves

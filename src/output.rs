@@ -1,5 +1,5 @@
 //! Output: one ParaView `.vtu` file per frame plus a `.pvd` collection, so ParaView opens the
-//! whole run as a time series.
+//! whole run as a time series; and [`Csv`] files for probes and samples.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -105,5 +105,62 @@ impl VtkSeries {
     /// Path of the `.pvd` collection.
     pub fn pvd_path(&self) -> PathBuf {
         self.dir.join(format!("{}.pvd", self.name))
+    }
+}
+
+/// A CSV file written row by row, for probes and samples: a header of column names, then rows
+/// of as many values. Errors name the file; [`Csv::finish`] flushes it and reports a failed
+/// write (a dropped `Csv` flushes too, but silently).
+#[derive(Debug)]
+pub struct Csv {
+    file: std::io::BufWriter<std::fs::File>,
+    path: PathBuf,
+    columns: usize,
+}
+
+impl Csv {
+    /// Creates `path` (and its folder) and writes the header.
+    pub fn create(path: impl AsRef<Path>, header: &[&str]) -> Result<Self> {
+        let path = path.as_ref().to_path_buf();
+        let err = |e: std::io::Error| SphError::Output(format!("{}: {e}", path.display()));
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(err)?;
+        }
+        let file = std::io::BufWriter::new(std::fs::File::create(&path).map_err(err)?);
+        let mut csv = Self { file, path, columns: header.len() };
+        csv.line(&header.join(","))?;
+        Ok(csv)
+    }
+
+    /// Writes one row; refused with [`SphError::Output`] when it has not as many values as the
+    /// header has columns.
+    pub fn row<T: std::fmt::Display>(&mut self, values: &[T]) -> Result<()> {
+        if values.len() != self.columns {
+            return Err(SphError::Output(format!(
+                "{}: a row of {} values under a header of {} columns",
+                self.path.display(),
+                values.len(),
+                self.columns
+            )));
+        }
+        let text: Vec<String> = values.iter().map(|v| v.to_string()).collect();
+        self.line(&text.join(","))
+    }
+
+    fn line(&mut self, text: &str) -> Result<()> {
+        use std::io::Write as _;
+        writeln!(self.file, "{text}").map_err(|e| SphError::Output(format!("{}: {e}", self.path.display())))
+    }
+
+    /// The file's path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Flushes the file.
+    pub fn finish(mut self) -> Result<PathBuf> {
+        use std::io::Write as _;
+        self.file.flush().map_err(|e| SphError::Output(format!("{}: {e}", self.path.display())))?;
+        Ok(self.path)
     }
 }

@@ -67,3 +67,18 @@ fn frames_in_1d_and_3d() {
     frames_in::<1>();
     frames_in::<3>();
 }
+
+#[test]
+fn a_csv_file_has_its_header_and_rows_and_refuses_a_short_row() {
+    let dir = std::env::temp_dir().join(format!("sphkit-csv-{}", std::process::id()));
+    let mut csv = sphkit::output::Csv::create(dir.join("nested/probe.csv"), &["t", "u"]).unwrap();
+    csv.row(&[0.5, 1.25]).unwrap();
+    let err = csv.row(&[1.0]).unwrap_err();
+    assert!(
+        matches!(err, sphkit::SphError::Output(ref m) if m.contains("probe.csv") && m.contains("2 columns")),
+        "{err}"
+    );
+    let path = csv.finish().unwrap();
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), "t,u\n0.5,1.25\n");
+    let _ = std::fs::remove_dir_all(&dir);
+}
