@@ -235,7 +235,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let bar = ProgressBar::new(cfg.t_end.ceil() as u64);
     bar.set_style(ProgressStyle::with_template("{bar:40} t = {pos}/{len} h/U [{elapsed_precise} / {eta}]").unwrap());
     let every = 0.25;
-    let ck = step::Checkpoints {
+    let ck = sphkit::Resume {
         path: args.checkpoint.clone(),
         every: args.checkpoint_every,
         restart: args.restart.clone(),
@@ -245,8 +245,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         println!("  going on from the checkpoint {}", path.display());
     }
     // Samples taken and the VTK series: the caller's state, kept in the checkpoints.
-    let mut state = (0u64, series);
-    let rec = step::run_resumable(&cfg, &mut sim, every, &ck, &mut state, |sim, (k, series)| {
+    let (rec, _) = step::run_resumable(&cfg, &mut sim, every, &ck, (0u64, series), |sim, (k, series)| {
         bar.set_position(sim.time() as u64);
         *k += 1;
         if let Some(s) = series.as_mut() {

@@ -216,3 +216,67 @@ fn corrupt_truncated_and_foreign_checkpoints_are_refused_saying_which() {
     same.restore_checkpoint::<()>(&path).unwrap();
     same.run_until(0.15).unwrap();
 }
+
+/// A channel at rest, started by a body force: small enough to sample many times.
+fn small_channel() -> Simulation<2, sphkit_kernels::QuinticSpline> {
+    use sphkit::{LifeStatus, ParticleInit, Particles, SimulationBuilder, SolverParams, Vector};
+    let dx = 0.1;
+    let v = Vector::<2>::new;
+    let fluid = sphkit::geometry::lattice(v(0.0, 0.0), v(1.2, 1.0), dx)
+        .into_iter()
+        .map(|x| ParticleInit::new(x, dx * dx, 1.0, dx));
+    let walls = sphkit::geometry::lattice(v(0.0, -0.3), v(1.2, 0.0), dx)
+        .into_iter()
+        .chain(sphkit::geometry::lattice(v(0.0, 1.0), v(1.2, 1.3), dx))
+        .map(|x| ParticleInit::new(x, dx * dx, 1.0, dx).with_status(LifeStatus::Wall));
+    SimulationBuilder::new(Particles::from_inits(fluid.chain(walls)).unwrap(), sphkit_kernels::QuinticSpline)
+        .material(sphkit_materials::NewtonianFluid::new(1.0, 10.0, 0.1).unwrap())
+        .boundary(sphkit_boundaries::Periodic::along(0, 0.0, 1.2).unwrap())
+        .params(SolverParams { body_force: v(1.0, 0.0), ..Default::default() })
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn a_sampled_run_stopped_and_resumed_ends_as_the_run_that_never_stopped() {
+    // The state: each sample's time and mean velocity.
+    let sample = |sim: &Simulation<2, _>, k: usize, s: &mut Vec<(usize, f64, f64)>| {
+        let p = sim.particles();
+        let u = p.alive_indices().map(|i| p.vel()[i][0]).sum::<f64>() / p.n_alive() as f64;
+        s.push((k, sim.time(), u));
+        Ok(())
+    };
+    let mut straight = small_channel();
+    let mut all = Vec::new();
+    straight.run_sampled(0.02, 6, &sphkit::Resume::default(), &mut all, sample).unwrap();
+    // Stopped after four samples (a checkpoint every two), then resumed in a fresh build.
+    let path = tmp("sampled.ck");
+    let resume = sphkit::Resume { path: Some(path.clone()), every: 2, restart: None, key: "a".into() };
+    let mut first = small_channel();
+    let mut part = Vec::new();
+    first.run_sampled(0.02, 4, &resume, &mut part, sample).unwrap();
+    let mut again = small_channel();
+    let mut rest = Vec::new();
+    let go_on = sphkit::Resume { path: None, every: 0, restart: Some(path.clone()), key: "a".into() };
+    again.run_sampled(0.02, 6, &go_on, &mut rest, sample).unwrap();
+    assert_eq!(fingerprint(&again), fingerprint(&straight));
+    assert_eq!(rest.len(), 6);
+    for (a, b) in rest.iter().zip(&all) {
+        assert_eq!((a.0, a.1.to_bits(), a.2.to_bits()), (b.0, b.1.to_bits(), b.2.to_bits()));
+    }
+    // Another key, or fewer samples than the checkpoint has done, is refused.
+    let other = sphkit::Resume { key: "b".into(), ..go_on.clone() };
+    assert!(matches!(
+        small_channel().run_sampled(0.02, 6, &other, &mut Vec::new(), sample),
+        Err(SphError::Checkpoint { .. })
+    ));
+    assert!(matches!(
+        small_channel().run_sampled(0.02, 3, &go_on, &mut Vec::new(), sample),
+        Err(SphError::Checkpoint { .. })
+    ));
+    let no_every = sphkit::Resume { path: Some(path), every: 0, restart: None, key: "a".into() };
+    assert!(matches!(
+        small_channel().run_sampled(0.02, 6, &no_every, &mut Vec::new(), sample),
+        Err(SphError::InvalidParameter { .. })
+    ));
+}

@@ -11,7 +11,7 @@
 #![allow(dead_code)]
 
 use sphkit::{
-    GridAverage, LifeStatus, NearWallAverage, ParticleInit, Particles, Result, Simulation, SimulationBuilder,
+    GridAverage, LifeStatus, NearWallAverage, ParticleInit, Particles, Result, Resume, Simulation, SimulationBuilder,
     SolverParams, Vector,
 };
 use sphkit_boundaries::profiles::{self, VelocityFn};
@@ -445,78 +445,34 @@ pub fn run(
     every: f64,
     mut on_sample: impl FnMut(&Simulation<2, QuinticSpline>) -> Result<()>,
 ) -> Result<Records> {
-    run_resumable(cfg, sim, every, &Checkpoints::default(), &mut (), |sim, _| on_sample(sim))
+    Ok(run_resumable(cfg, sim, every, &Resume::default(), (), |sim, _| on_sample(sim))?.0)
 }
 
-/// Checkpoints of a step run: where to write them and how often, and where to go on from.
-#[derive(Debug, Clone, Default)]
-pub struct Checkpoints {
-    /// File to write the run's state to.
-    pub path: Option<std::path::PathBuf>,
-    /// Samples between checkpoints (at least 1 when `path` is set).
-    pub every: usize,
-    /// Checkpoint to go on from.
-    pub restart: Option<std::path::PathBuf>,
-    /// What shapes the run beyond `cfg` (output choices): a restart with another key is refused.
-    pub key: String,
-}
-
-/// A step run's own state in its checkpoints, as read back.
-#[derive(serde::Deserialize)]
-struct Progress<U> {
-    key: String,
-    done: usize,
-    rec: Records,
-    user: U,
-}
-
-/// [`Progress`] as written: borrowed, encoded exactly as the owned form.
-#[derive(serde::Serialize)]
-struct ProgressRef<'a, U> {
-    key: &'a str,
-    done: usize,
-    rec: &'a Records,
-    user: &'a U,
-}
-
-/// [`run`] with checkpoints: every `ck.every` samples the simulation, the records so far and the
-/// caller's `user` state are written to `ck.path`; with `ck.restart` the run goes on from such a
-/// file, written with the same `cfg`, `every` and key, and ends bitwise as if it had never stopped.
+/// [`run`] with checkpoints ([`Simulation::run_sampled`]): every `ck.every` samples the
+/// simulation, the records so far and the caller's `user` state are written to `ck.path`; with
+/// `ck.restart` the run goes on from such a file, written with the same `cfg`, `every` and key,
+/// and ends bitwise as if it had never stopped. Returns the records and the caller's state.
 pub fn run_resumable<U: serde::Serialize + serde::de::DeserializeOwned>(
     cfg: &Config,
     sim: &mut Simulation<2, QuinticSpline>,
     every: f64,
-    ck: &Checkpoints,
-    user: &mut U,
+    ck: &Resume,
+    user: U,
     mut on_sample: impl FnMut(&Simulation<2, QuinticSpline>, &mut U) -> Result<()>,
-) -> Result<Records> {
-    let mut rec = Records {
+) -> Result<(Records, U)> {
+    let rec = Records {
         wall: wall_velocity(cfg)?,
         field: field_average(cfg, 0.25)?,
         edge_pressure: Vec::new(),
         fluid: Vec::new(),
     };
     let samples = (cfg.t_end / every).round() as usize;
-    let key = format!("{cfg:?} every {every} {}", ck.key);
-    let mut done = 0;
-    if let Some(path) = &ck.restart {
-        let p: Progress<U> = sim.restore_checkpoint(path)?;
-        if p.key != key {
-            return Err(sphkit::SphError::Checkpoint {
-                path: path.display().to_string(),
-                reason: format!("written by a run with other settings:\n  checkpoint {}\n  here       {key}", p.key),
-            });
-        }
-        (done, rec, *user) = (p.done, p.rec, p.user);
-    }
-    if ck.path.is_some() && ck.every == 0 {
-        return Err(sphkit::SphError::param("checkpoint-every", 0.0, "must be at least 1 sample"));
-    }
+    let resume = Resume { key: format!("{cfg:?} every {every} {}", ck.key), ..ck.clone() };
     // Half a spacing into the fluid from the corner, on the bisector.
     let edge = Vector::<2>::new(0.5 * cfg.dx(), 1.0 - 0.5 * cfg.dx());
-    for k in done + 1..=samples {
-        let t = k as f64 * every;
-        sim.run_until(t)?;
+    let mut state = (rec, user);
+    sim.run_sampled(every, samples, &resume, &mut state, |sim, _, (rec, user)| {
+        let t = sim.time();
         if t >= cfg.t_average - 1e-9 {
             rec.wall.sample(sim);
             rec.field.sample(sim);
@@ -527,12 +483,7 @@ pub fn run_resumable<U: serde::Serialize + serde::de::DeserializeOwned>(
         let p = sim.particles();
         rec.fluid
             .push((t, p.alive_indices().filter(|&i| p.status()[i].is_fluid_like() && p.material()[i] == 0).count()));
-        on_sample(sim, user)?;
-        if let Some(path) = &ck.path {
-            if k % ck.every == 0 || k == samples {
-                sim.write_checkpoint(path, &ProgressRef { key: &key, done: k, rec: &rec, user: &*user })?;
-            }
-        }
-    }
-    Ok(rec)
+        on_sample(sim, user)
+    })?;
+    Ok(state)
 }

@@ -33,6 +33,7 @@ mod checkpoint;
 mod params;
 mod probes;
 mod rates;
+mod sampled;
 mod setup_check;
 
 pub use params::{
@@ -41,6 +42,7 @@ pub use params::{
     WallContinuity, WallRepulsion, WallViscosity,
 };
 pub use probes::{GridAverage, NearWallAverage, RegionAverage, Section};
+pub use sampled::Resume;
 
 use std::time::{Duration, Instant};
 
