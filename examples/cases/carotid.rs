@@ -14,6 +14,7 @@ use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, Simulation
 use sphkit_boundaries::profiles::{VelocityFn, Womersley, WomersleyGeometry};
 use sphkit_boundaries::{Inlet, Lifecycle, LifecycleStats, Outlet};
 use sphkit_geometry::mesh::{TriMesh, Triangle};
+use sphkit_geometry::{Shape, TaperedTube};
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::{GeneralisedNewtonian, JaumannElastic, NewtonianFluid, ShearViscosity};
 use std::f64::consts::PI;
@@ -52,28 +53,9 @@ pub const WALL_NU: f64 = 0.49;
 /// Group of the first free wall probe; probe `k` has group `PROBE_GROUP + k`.
 pub const PROBE_GROUP: u32 = 100;
 
-/// A centreline segment with linearly varying radius.
-#[derive(Debug, Clone, Copy)]
-pub struct Segment {
-    /// Start point.
-    pub a: Vector<3>,
-    /// End point.
-    pub b: Vector<3>,
-    /// Radius at `a`.
-    pub ra: f64,
-    /// Radius at `b`.
-    pub rb: f64,
-}
-
-impl Segment {
-    /// Distance of `x` from the segment's axis (clamped to the segment) minus the local
-    /// radius: negative inside the tube.
-    pub fn signed_distance(&self, x: &Vector<3>) -> f64 {
-        let d = self.b - self.a;
-        let t = ((x - self.a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
-        (x - (self.a + d * t)).norm() - (self.ra + (self.rb - self.ra) * t)
-    }
-}
+/// A centreline segment with linearly varying radius: a tapered tube of the geometry crate
+/// (its signed distance is the tube's, [`Shape::signed_distance`]).
+pub type Segment = TaperedTube<3>;
 
 /// One outlet: end point, outward axis and radius.
 #[derive(Debug, Clone, Copy)]
