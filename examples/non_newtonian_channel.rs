@@ -23,12 +23,13 @@ mod cli;
 #[path = "cases/figures.rs"]
 mod figures;
 
-use std::io::Write;
+use std::fmt::Display;
 use std::time::Instant;
 
 use clap::Parser;
 use plotters::style::{BLACK, RED};
 use sphkit::geometry::lattice;
+use sphkit::output::Csv;
 use sphkit::{
     LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, SphError, Vector,
 };
@@ -223,7 +224,7 @@ fn case<const D: usize>(
     law: ShearViscosity,
     n_across: usize,
     t_end: f64,
-    csv: &mut Option<std::fs::File>,
+    csv: &mut Option<Csv>,
     out: Option<&std::path::Path>,
     rings: bool,
 ) -> Result<(f64, usize)> {
@@ -268,7 +269,7 @@ fn case<const D: usize>(
     if let Some(file) = csv.as_mut() {
         for &(s, u, e, mu) in &prof {
             let mu_exact = law.mu(law.shear_rate_for_stress(tau_w * (1.0 - s / R)));
-            let _ = writeln!(file, "{name},{shape},{s},{u},{e},{mu},{mu_exact}");
+            file.row::<&dyn Display>(&[&name, &shape, &s, &u, &e, &mu, &mu_exact])?;
         }
     }
     if let Some(dir) = out {
@@ -293,16 +294,10 @@ fn case<const D: usize>(
 fn run(args: &Args) -> Result<bool> {
     let mut ok = true;
     let mut summary = Vec::new();
+    let header =
+        ["model", "shape", "distance_from_wall_m", "u_sph_m_per_s", "u_exact_m_per_s", "mu_sph_pa_s", "mu_exact_pa_s"];
     let mut csv = match &args.out {
-        Some(dir) => {
-            std::fs::create_dir_all(dir).map_err(|e| SphError::Output(format!("{}: {e}", dir.display())))?;
-            let path = dir.join("profiles.csv");
-            let mut f =
-                std::fs::File::create(&path).map_err(|e| SphError::Output(format!("{}: {e}", path.display())))?;
-            let _ =
-                writeln!(f, "model,shape,distance_from_wall_m,u_sph_m_per_s,u_exact_m_per_s,mu_sph_pa_s,mu_exact_pa_s");
-            Some(f)
-        }
+        Some(dir) => Some(Csv::create(dir.join("profiles.csv"), &header)?),
         None => None,
     };
     let out = args.out.as_deref();
@@ -328,6 +323,9 @@ fn run(args: &Args) -> Result<bool> {
             ok &= 100.0 * err <= args.tolerance_3d && left == 0;
             summary.push(format!("{name} pipe {:.2} %", 100.0 * err));
         }
+    }
+    if let Some(f) = csv {
+        f.finish()?;
     }
     println!(
         "non_newtonian_channel: max profile error {} of the exact centreline velocity at {} across (channel) and {} (pipe, {}) (reference exact steady profile of each law; tolerance {} % / {} %){}",
