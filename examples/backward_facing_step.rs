@@ -366,7 +366,8 @@ fn figures_and_csv(
     let fig_u = args.out.join("velocity_u.png");
     figures::scatter(
         &fig_u,
-        &format!("u / U at t = {:.0} H/U (blue −{u_scale}, white 0, red {u_scale})", sim.time()),
+        &format!("velocity along the channel at t = {:.0} H/U", sim.time()),
+        &figures::Frame::axes("x / H", "y / H").with_bar("u / U", -u_scale, u_scale),
         &field(&|i| p.vel()[i][0] / u_scale),
         xs,
         ys,
@@ -385,7 +386,8 @@ fn figures_and_csv(
     let fig_p = args.out.join("pressure.png");
     figures::scatter(
         &fig_p,
-        &format!("p − p_outlet at t = {:.0} H/U (blue −{p_scale:.3}, red {p_scale:.3} ρU²)", sim.time()),
+        &format!("pressure relative to the outlet at t = {:.0} H/U", sim.time()),
+        &figures::Frame::axes("x / H", "y / H").with_bar("(p − p_out) / ρU²", -p_scale, p_scale),
         &field(&|i| (p.p()[i] - p_out) / p_scale),
         xs,
         ys,
@@ -412,6 +414,7 @@ fn figures_and_csv(
             "time-averaged velocity, t = {}–{} H/U (length ∝ √|v|, longest {v_max:.2} U)",
             cfg.t_average, cfg.t_end
         ),
+        &figures::Frame::axes("x / H", "y / H"),
         &arrows,
         &walls,
         xs,

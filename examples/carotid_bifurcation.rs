@@ -556,11 +556,8 @@ fn mid_plane(
     let path = args.out.join("systole_velocity.png");
     figures::scatter(
         &path,
-        &format!(
-            "|v| on the mid-plane at t = {beat_time:.2} s (blue 0, white {:.0}, red {:.0} mm/s)",
-            0.5 * v_max,
-            v_max
-        ),
+        &format!("blood speed on the mid-plane at t = {beat_time:.2} s"),
+        &figures::Frame::axes("x (mm)", "z (mm)").with_bar("|v| (mm/s)", 0.0, v_max),
         &pts,
         (xs.0 - 1.0, xs.1 + 1.0),
         (zs.0 - 1.0, zs.1 + 1.0),

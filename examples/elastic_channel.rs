@@ -129,12 +129,13 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let extent = 0.5 * W + (cfg.free_layers + cfg.fixed_layers + 1) as f64 * cfg.dx();
     figures::scatter(
         &fig,
-        "wall stress σ_yy (blue: compression, red: tension; scale ±p_b), fluid grey",
+        "wall stress σ_yy (blue: compression, red: tension), fluid grey",
+        &figures::Frame::axes("x / W", "y / W").with_bar("σ_yy / p_b", -1.0, 1.0),
         &pts,
         (0.0, LENGTH),
         (-extent, extent),
         (700, 0),
-        &[("σ_yy = −p_b", figures::ramp(-1.0)), ("σ_yy = 0", figures::ramp(0.0)), ("fluid", RGBColor(170, 170, 170))],
+        &[("fluid", RGBColor(170, 170, 170))],
         3,
     )?;
     println!(

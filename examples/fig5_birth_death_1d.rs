@@ -153,6 +153,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     figures::scatter(
         &fig,
         "birth/death planes, copy once: x-t diagram",
+        &figures::Frame::axes("x (non-dimensional, dx = 0.1)", "t (non-dimensional, U = 1)"),
         &trace.points,
         (-0.3, X_DEATH + 0.2),
         (0.0, args.t_end),
@@ -199,6 +200,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     figures::scatter(
         &args.out.join("fig5_xt_no_copy_once.png"),
         "without copy-once: a copy in every step",
+        &figures::Frame::axes("x (non-dimensional, dx = 0.1)", "t (non-dimensional, U = 1)"),
         &trace2.points,
         (-0.3, 0.3),
         (0.0, sim.time().max(1e-3)),

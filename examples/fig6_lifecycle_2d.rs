@@ -68,6 +68,7 @@ fn snapshot(
     figures::scatter(
         path,
         &format!("lifecycle channel, t = {:.1} ({} fluid particles)", sim.time(), channel::fluid_count(sim)),
+        &figures::Frame::axes("x / W", "y / W"),
         &pts,
         (-4.0 * dx, cfg.length + 4.0 * dx),
         (-0.5 * channel::W - 4.0 * dx, 0.5 * channel::W + 4.0 * dx),

@@ -72,6 +72,7 @@ fn side_view(
     figures::scatter(
         path,
         &format!("3D pipe, mid-plane slab, t = {:.1}", sim.time()),
+        &figures::Frame::axes("x (non-dimensional, R = 0.5)", "y"),
         &pts,
         (-4.0 * dx, length + 4.0 * dx),
         (-m, m),

@@ -66,12 +66,86 @@ pub fn ramp(t: f64) -> RGBColor {
 /// A named data series: label, points, colour.
 pub type Series<'a> = (&'a str, Vec<(f64, f64)>, RGBColor);
 
-/// A scatter plot of coloured points (particles) with a caption and legend; `size.1 = 0` keeps
-/// equal axis scales.
+/// What a particle picture's axes show (quantity and unit), and the value its colours carry.
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    /// Label of the horizontal axis.
+    pub x: &'a str,
+    /// Label of the vertical axis.
+    pub y: &'a str,
+    /// The colour bar, when the points are coloured by [`ramp`].
+    pub bar: Option<ColourBar<'a>>,
+}
+
+impl<'a> Frame<'a> {
+    /// Axes only (colours name kinds of particles, as in a legend).
+    pub fn axes(x: &'a str, y: &'a str) -> Self {
+        Self { x, y, bar: None }
+    }
+
+    /// Axes and a colour bar: [`ramp`]'s −1 … 1 stands for `lo … hi` of `label`.
+    pub fn with_bar(self, label: &'a str, lo: f64, hi: f64) -> Self {
+        Self { bar: Some(ColourBar { label, lo, hi }), ..self }
+    }
+}
+
+/// A colour bar: the value `label` from `lo` (the ramp's −1, blue) to `hi` (+1, red).
+#[derive(Debug, Clone, Copy)]
+pub struct ColourBar<'a> {
+    /// Quantity and unit.
+    pub label: &'a str,
+    /// Value at the ramp's −1.
+    pub lo: f64,
+    /// Value at the ramp's +1.
+    pub hi: f64,
+}
+
+/// A tick's number: three significant figures or so, without a crowd of zeros.
+fn tick(v: f64) -> String {
+    let a = v.abs();
+    if a >= 100.0 {
+        format!("{v:.0}")
+    } else if a >= 1.0 || a == 0.0 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.3}")
+    }
+}
+
+/// Width in pixels of the colour bar's strip beside the plot.
+const BAR_WIDTH: u32 = 130;
+
+/// Draws `bar` as a vertical strip in `area` (pixel coordinates): the ramp from `hi` at the top to
+/// `lo` at the bottom, three ticks, the label above.
+fn draw_bar(area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>, bar: &ColourBar<'_>) -> sphkit::Result<()> {
+    let (_, h) = area.dim_in_pixel();
+    let (top, bottom) = (45i32, h as i32 - 45);
+    if bottom - top < 20 {
+        return Ok(());
+    }
+    let n = 100;
+    for k in 0..n {
+        let (y0, y1) = (top + (bottom - top) * k / n, top + (bottom - top) * (k + 1) / n);
+        let t = 1.0 - 2.0 * (k as f64 + 0.5) / n as f64;
+        area.draw(&Rectangle::new([(12, y0), (36, y1)], ramp(t).filled())).map_err(err)?;
+    }
+    area.draw(&Rectangle::new([(12, top), (36, bottom)], BLACK.stroke_width(1))).map_err(err)?;
+    let font = ("sans-serif", 15);
+    for (v, y) in [(bar.hi, top), (0.5 * (bar.lo + bar.hi), (top + bottom) / 2), (bar.lo, bottom)] {
+        area.draw(&PathElement::new(vec![(36, y), (42, y)], BLACK)).map_err(err)?;
+        area.draw(&Text::new(tick(v), (46, y - 8), font)).map_err(err)?;
+    }
+    area.draw(&Text::new(bar.label.to_string(), (4, 12), font)).map_err(err)?;
+    Ok(())
+}
+
+/// A scatter plot of coloured points (particles) with a caption, labelled axes, a legend and,
+/// where the colours carry a value, a colour bar; `size.1 = 0` keeps equal axis scales.
 #[allow(clippy::too_many_arguments)] // a plotting call: every argument is one visible choice
 pub fn scatter(
     path: &Path,
     caption: &str,
+    frame: &Frame<'_>,
     points: &[(f64, f64, RGBColor)],
     x: (f64, f64),
     y: (f64, f64),
@@ -80,39 +154,44 @@ pub fn scatter(
     marker: u32,
 ) -> sphkit::Result<()> {
     let text = font_available();
+    let bar = if text { frame.bar } else { None };
+    let bar_width = if bar.is_some() { BAR_WIDTH } else { 0 };
     // Height 0: equal axis scales (particle pictures); otherwise as given (x–t diagrams).
     let (width, height) = size;
     let height = if height > 0 {
         height
     } else {
         let aspect = (y.1 - y.0) / (x.1 - x.0);
-        ((width as f64 * aspect) as u32 + if text { 90 } else { 20 }).max(120)
+        ((width as f64 * aspect) as u32 + if text { 110 } else { 20 }).max(if bar.is_some() { 260 } else { 120 })
     };
-    let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
+    let root = BitMapBackend::new(path, (width + bar_width, height)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let mut b = ChartBuilder::on(&root);
+    let (main, side) = root.split_horizontally(width);
+    let mut b = ChartBuilder::on(&main);
     b.margin(10);
     if text {
-        b.caption(caption, ("sans-serif", 20)).x_label_area_size(30).y_label_area_size(45);
+        b.caption(caption, ("sans-serif", 20)).x_label_area_size(45).y_label_area_size(60);
     }
     let mut chart = b.build_cartesian_2d(x.0..x.1, y.0..y.1).map_err(err)?;
     if text {
-        chart.configure_mesh().disable_mesh().draw().map_err(err)?;
+        chart.configure_mesh().disable_mesh().x_desc(frame.x).y_desc(frame.y).draw().map_err(err)?;
     }
     chart.draw_series(points.iter().map(|&(px, py, c)| Circle::new((px, py), marker, c.filled()))).map_err(err)?;
     if text {
-        for (k, (name, c)) in legend.iter().enumerate() {
+        for (name, c) in legend.iter() {
             let c = *c;
             chart
                 .draw_series(std::iter::once(Circle::new((x.0, y.0), 0, c.filled())))
                 .map_err(err)?
                 .label(name.to_string())
                 .legend(move |(lx, ly)| Circle::new((lx, ly), 4, c.filled()));
-            let _ = k;
         }
         if !legend.is_empty() {
             chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
         }
+    }
+    if let Some(bar) = &bar {
+        draw_bar(&side, bar)?;
     }
     root.present().map_err(err)
 }
@@ -125,6 +204,7 @@ pub type Arrow = ((f64, f64), (f64, f64));
 pub fn arrows(
     path: &Path,
     caption: &str,
+    frame: &Frame<'_>,
     arrows: &[Arrow],
     background: &[(f64, f64, RGBColor)],
     x: (f64, f64),
@@ -133,17 +213,17 @@ pub fn arrows(
 ) -> sphkit::Result<()> {
     let text = font_available();
     let aspect = (y.1 - y.0) / (x.1 - x.0);
-    let height = ((width as f64 * aspect) as u32 + if text { 90 } else { 20 }).max(120);
+    let height = ((width as f64 * aspect) as u32 + if text { 110 } else { 20 }).max(120);
     let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let mut b = ChartBuilder::on(&root);
     b.margin(10);
     if text {
-        b.caption(caption, ("sans-serif", 20)).x_label_area_size(30).y_label_area_size(45);
+        b.caption(caption, ("sans-serif", 20)).x_label_area_size(45).y_label_area_size(60);
     }
     let mut chart = b.build_cartesian_2d(x.0..x.1, y.0..y.1).map_err(err)?;
     if text {
-        chart.configure_mesh().disable_mesh().draw().map_err(err)?;
+        chart.configure_mesh().disable_mesh().x_desc(frame.x).y_desc(frame.y).draw().map_err(err)?;
     }
     chart.draw_series(background.iter().map(|&(px, py, c)| Circle::new((px, py), 2, c.filled()))).map_err(err)?;
     for &((x0, y0), (vx, vy)) in arrows {
