@@ -201,6 +201,7 @@ pub type Arrow = ((f64, f64), (f64, f64));
 
 /// Arrows `(tail, vector)` in data units over a background of coloured points (walls), equal
 /// axis scales, `width` pixels wide.
+#[allow(clippy::too_many_arguments)] // a plotting call: every argument is one visible choice
 pub fn arrows(
     path: &Path,
     caption: &str,
