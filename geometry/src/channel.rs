@@ -5,7 +5,7 @@ use sphkit::{Result, SphError, Tensor, Vector};
 
 use crate::openings::Opening;
 use crate::walls::{polyline_wall, Side};
-use crate::{oriented_lattice, Sample};
+use crate::{finite, oriented_lattice, positive, Sample};
 
 /// A straight channel of `width` from the centre of its inlet section `start` along `dir` for
 /// `length`.
@@ -21,13 +21,9 @@ impl Channel {
     /// The channel; refused for a non-finite start, a zero direction, or a length or width
     /// that is not finite and positive.
     pub fn new(start: Vector<2>, dir: Vector<2>, length: f64, width: f64) -> Result<Self> {
-        if let Some(c) = start.iter().find(|c| !c.is_finite()) {
-            return Err(SphError::param("channel start", *c, "must be finite"));
-        }
+        finite("channel start", &start)?;
         for (name, v) in [("channel length", length), ("channel width", width), ("channel direction", dir.norm())] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(SphError::param(name, v, "must be finite and > 0"));
-            }
+            positive(name, v)?;
         }
         Ok(Self { start, dir: dir.normalize(), length, width })
     }

@@ -110,11 +110,20 @@ pub struct Sample<const D: usize> {
     pub volume: f64,
 }
 
-fn positive(name: &str, v: f64) -> Result<()> {
+/// Refuses a value that is not finite and > 0, naming it.
+pub(crate) fn positive(name: &str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
         Err(SphError::param(name, v, "must be finite and > 0"))
+    }
+}
+
+/// Refuses a point with a non-finite coordinate, naming it.
+pub(crate) fn finite<const D: usize>(name: &str, v: &Vector<D>) -> Result<()> {
+    match v.iter().find(|c| !c.is_finite()) {
+        Some(&c) => Err(SphError::param(name, c, "must be finite")),
+        None => Ok(()),
     }
 }
 
@@ -138,9 +147,7 @@ pub fn oriented_lattice<const D: usize>(
     if let Some(&e) = extent.iter().find(|e| !(e.is_finite() && **e >= 0.0)) {
         return Err(SphError::param("lattice extent", e, "must be finite and ≥ 0"));
     }
-    if origin.iter().any(|c| !c.is_finite()) {
-        return Err(SphError::param("lattice origin", f64::NAN, "must be finite"));
-    }
+    finite("lattice origin", &origin)?;
     Ok(lattice(Vector::<D>::zeros(), extent, dx).into_iter().map(|p| origin + axes * p).collect())
 }
 
@@ -198,9 +205,7 @@ pub fn pipe_rings(
     positive("pipe radius", radius)?;
     positive("pipe length", length)?;
     positive("particle spacing", dx)?;
-    if start.iter().any(|c| !c.is_finite()) {
-        return Err(SphError::param("pipe start", f64::NAN, "must be finite"));
-    }
+    finite("pipe start", &start)?;
     let e = frame(axis)?;
     let (a, e2, e3) = (e.column(0).into_owned(), e.column(1).into_owned(), e.column(2).into_owned());
     let rings = (radius / dx).round().max(1.0) as usize;

@@ -9,11 +9,11 @@
 
 use std::f64::consts::PI;
 
-use sphkit::{Kernel, LifeStatus, ParticleInit, Result, SphError, Vector};
+use sphkit::{Kernel, LifeStatus, ParticleInit, Result, Vector};
 use sphkit_boundaries::profiles::VelocityFn;
 use sphkit_boundaries::Lifecycle;
 
-use crate::{frame, Resolution};
+use crate::{finite, frame, positive, Resolution};
 
 /// Smoothing length of killers, in spacings: small, so that they form a thin barrier which a
 /// fluid particle touches only once it has crossed the section.
@@ -31,18 +31,11 @@ pub struct Opening<const D: usize> {
 }
 
 fn check<const D: usize>(centre: &Vector<D>, normal: &Vector<D>, radius: f64, dx: f64) -> Result<Vector<D>> {
-    if let Some(c) = centre.iter().find(|c| !c.is_finite()) {
-        return Err(SphError::param("opening centre", *c, "must be finite"));
-    }
-    for (name, v) in [("opening half-width or radius", radius), ("particle spacing", dx)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(SphError::param(name, v, "must be finite and > 0"));
-        }
-    }
+    finite("opening centre", centre)?;
+    positive("opening half-width or radius", radius)?;
+    positive("particle spacing", dx)?;
     let l = normal.norm();
-    if !(l.is_finite() && l > 0.0) {
-        return Err(SphError::param("opening direction (length)", l, "must be finite and > 0"));
-    }
+    positive("opening direction (length)", l)?;
     Ok(normal / l)
 }
 

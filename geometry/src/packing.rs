@@ -175,19 +175,7 @@ impl<const D: usize> Packing<D> {
         let n = store.len();
         let mut push = vec![Vector::<D>::zeros(); n];
         let inner = 0.5 * dx;
-        let normal = |x: &Vector<D>| {
-            let e = 1e-3 * dx;
-            let g = Vector::<D>::from_fn(|k, _| {
-                let d = Vector::<D>::from_fn(|j, _| if j == k { e } else { 0.0 });
-                shape.distance_within(&(x + d), reach) - shape.distance_within(&(x - d), reach)
-            });
-            let l = g.norm();
-            if l > 0.0 {
-                g / l
-            } else {
-                g
-            }
-        };
+        let normal = |x: &Vector<D>| shape.normal_within(x, 1e-3 * dx, reach);
         let mut last_shift = 0.0;
         for step in 0..self.steps {
             search.search(&store, kernel.support(), &b, &mut list)?;

@@ -13,6 +13,7 @@ use sphkit::geometry::lattice;
 use sphkit::{Result, SphError, Vector};
 
 use crate::mesh::TriMesh;
+use crate::{finite, positive};
 
 /// A region of space given by a signed distance.
 ///
@@ -42,9 +43,15 @@ pub trait Shape<const D: usize>: Send + Sync {
     /// Outward unit normal at `x`: the gradient of the signed distance by central differences
     /// over `step` (zero where the gradient vanishes, as at a ball's centre).
     fn normal(&self, x: &Vector<D>, step: f64) -> Vector<D> {
+        self.normal_within(x, step, f64::INFINITY)
+    }
+
+    /// [`Shape::normal`] from [`Shape::distance_within`] `reach`: for points within `reach` of
+    /// the surface, at the cost of the bounded distance.
+    fn normal_within(&self, x: &Vector<D>, step: f64, reach: f64) -> Vector<D> {
         let g = Vector::<D>::from_fn(|k, _| {
             let d = Vector::<D>::from_fn(|j, _| if j == k { step } else { 0.0 });
-            self.signed_distance(&(x + d)) - self.signed_distance(&(x - d))
+            self.distance_within(&(x + d), reach) - self.distance_within(&(x - d), reach)
         });
         let n = g.norm();
         if n > 0.0 {
@@ -52,21 +59,6 @@ pub trait Shape<const D: usize>: Send + Sync {
         } else {
             g
         }
-    }
-}
-
-fn finite<const D: usize>(name: &str, v: &Vector<D>) -> Result<()> {
-    match v.iter().find(|c| !c.is_finite()) {
-        Some(&c) => Err(SphError::param(name, c, "must be finite")),
-        None => Ok(()),
-    }
-}
-
-fn positive(name: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(SphError::param(name, v, "must be finite and > 0"))
     }
 }
 

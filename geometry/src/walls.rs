@@ -54,9 +54,7 @@ pub fn polyline_wall(points: &[Vector<2>], side: Side, dx: f64, layers: usize) -
     if let Some(c) = points.iter().flat_map(|p| p.iter()).find(|c| !c.is_finite()) {
         return Err(SphError::param("wall polyline point", *c, "must be finite"));
     }
-    if !(dx.is_finite() && dx > 0.0) {
-        return Err(SphError::param("wall spacing", dx, "must be finite and > 0"));
-    }
+    crate::positive("wall spacing", dx)?;
     if layers == 0 {
         return Err(SphError::param("wall layers", 0.0, "must be at least 1"));
     }

@@ -9,7 +9,7 @@
 use std::f64::consts::PI;
 
 use sphkit::{Kernel, PeriodicBox, Vector};
-use sphkit_geometry::{fill, wall_shell, Ball, Packing, Resolution, Sample, Shape, TaperedTube};
+use sphkit_geometry::{fill, wall_shell, Ball, Packed, Packing, Resolution, Sample, Shape, TaperedTube};
 use sphkit_kernels::QuinticSpline;
 
 /// Relative spread of the summation density over the fluid: (standard deviation, largest
@@ -62,6 +62,30 @@ fn check(label: &str, density: (f64, f64, f64), layer: (f64, f64), lattice: (f64
     assert!(lattice.0 > 2.0 * off, "{label}: the lattice's layer is {} dx off, the packed {off}", lattice.0);
 }
 
+/// Measures the packed set and the lattice it started from, prints both, and checks the packed
+/// one ([`check`]).
+#[allow(clippy::too_many_arguments)] // the two sets, their shape and where to measure
+fn compare<const D: usize>(
+    label: &str,
+    shape: &dyn Shape<D>,
+    packed: &Packed<D>,
+    lattice: (&[Sample<D>], &[Sample<D>]),
+    surface: &[Vector<D>],
+    dx: f64,
+    b: &PeriodicBox<D>,
+) where
+    QuinticSpline: Kernel<D>,
+{
+    let (lf, lw) = lattice;
+    let (l_sd, l_worst, l_mean) = density(lf, lw, dx, b);
+    let (p_sd, p_worst, p_mean) = density(&packed.fluid, &packed.wall, dx, b);
+    let (l_off, l_gap) = first_layer(shape, lw, surface, dx);
+    let (p_off, p_gap) = first_layer(shape, &packed.wall, surface, dx);
+    eprintln!("{label} lattice: density sd {l_sd:.4} worst {l_worst:.4} mean {l_mean:.4}; wall layer off {l_off:.3} dx, gap {l_gap:.3} dx");
+    eprintln!("{label} packed:  density sd {p_sd:.4} worst {p_worst:.4} mean {p_mean:.4}; wall layer off {p_off:.3} dx, gap {p_gap:.3} dx; last shift {:.4} dx", packed.last_shift);
+    check(label, (p_sd, p_worst, p_mean), (p_off, p_gap), (l_off, l_gap));
+}
+
 #[test]
 fn a_packed_disc_fits_its_circle_and_has_a_uniform_density() {
     let (radius, dx) = (0.5, 0.05);
@@ -77,13 +101,7 @@ fn a_packed_disc_fits_its_circle_and_has_a_uniform_density() {
         lattice(fill(&disc, Vector::<2>::zeros(), dx).unwrap()),
         lattice(wall_shell(&disc, Vector::<2>::zeros(), dx, 3).unwrap()),
     );
-    let (l_sd, l_worst, l_mean) = density(&lf, &lw, dx, &none);
-    let (p_sd, p_worst, p_mean) = density(&packed.fluid, &packed.wall, dx, &none);
-    let (l_off, l_gap) = first_layer(&disc, &lw, &surface, dx);
-    let (p_off, p_gap) = first_layer(&disc, &packed.wall, &surface, dx);
-    eprintln!("disc lattice: density sd {l_sd:.4} worst {l_worst:.4} mean {l_mean:.4}; wall layer off {l_off:.3} dx, gap {l_gap:.3} dx");
-    eprintln!("disc packed:  density sd {p_sd:.4} worst {p_worst:.4} mean {p_mean:.4}; wall layer off {p_off:.3} dx, gap {p_gap:.3} dx; last shift {:.4} dx", packed.last_shift);
-    check("disc", (p_sd, p_worst, p_mean), (p_off, p_gap), (l_off, l_gap));
+    compare("disc", &disc, &packed, (&lf, &lw), &surface, dx, &none);
     assert_eq!(packed.fluid.len(), lf.len());
     assert!(packed.fluid.iter().all(|s| disc.signed_distance(&s.pos) <= -0.5 * dx + 1e-9));
     assert!(packed.wall.iter().all(|s| (0.5 * dx - 1e-9..2.5 * dx + 1e-9).contains(&disc.signed_distance(&s.pos))));
@@ -118,13 +136,7 @@ fn a_packed_periodic_pipe_fits_its_cylinder_and_has_a_uniform_density() {
         lattice(fill(&tube, Vector::<3>::zeros(), dx).unwrap()),
         lattice(wall_shell(&tube, Vector::<3>::zeros(), dx, 3).unwrap()),
     );
-    let (l_sd, l_worst, l_mean) = density(&lf, &lw, dx, &periodic);
-    let (p_sd, p_worst, p_mean) = density(&packed.fluid, &packed.wall, dx, &periodic);
-    let (l_off, l_gap) = first_layer(&tube, &lw, &surface, dx);
-    let (p_off, p_gap) = first_layer(&tube, &packed.wall, &surface, dx);
-    eprintln!("pipe lattice: density sd {l_sd:.4} worst {l_worst:.4} mean {l_mean:.4}; wall layer off {l_off:.3} dx, gap {l_gap:.3} dx");
-    eprintln!("pipe packed:  density sd {p_sd:.4} worst {p_worst:.4} mean {p_mean:.4}; wall layer off {p_off:.3} dx, gap {p_gap:.3} dx; last shift {:.4} dx", packed.last_shift);
-    check("pipe", (p_sd, p_worst, p_mean), (p_off, p_gap), (l_off, l_gap));
+    compare("pipe", &tube, &packed, (&lf, &lw), &surface, dx, &periodic);
     assert_eq!(packed.fluid.len(), lf.len());
     assert!(packed.fluid.iter().chain(&packed.wall).all(|s| in_box(&s.pos)));
 }
