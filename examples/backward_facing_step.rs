@@ -30,12 +30,8 @@
 //! cargo run --release --example backward_facing_step [-- --full | --re 100 | --elastic-wall]
 //! ```
 
-#[path = "cases/cli.rs"]
-mod cli;
-#[path = "cases/figures.rs"]
-mod figures;
-#[path = "cases/step.rs"]
-mod step;
+use sphkit_cases::figures;
+use sphkit_cases::step;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -120,7 +116,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    cli::finish("backward_facing_step", run(&args));
+    sphkit_cases::finish("backward_facing_step", run(&args));
 }
 
 fn out_err(path: &Path, e: impl std::fmt::Display) -> SphError {

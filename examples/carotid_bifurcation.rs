@@ -23,12 +23,9 @@
 //! cargo run --release --example carotid_bifurcation [-- --full --vtk --out out/carotid]
 //! ```
 
-#[path = "cases/carotid.rs"]
-mod carotid;
-#[path = "cases/cli.rs"]
-mod cli;
-#[path = "cases/figures.rs"]
-mod figures;
+use sphkit_cases::carotid;
+
+use sphkit_cases::figures;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -116,7 +113,7 @@ struct Progress {
 
 fn main() {
     let args = Args::parse();
-    cli::finish("carotid_bifurcation", run(&args));
+    sphkit_cases::finish("carotid_bifurcation", run(&args));
 }
 
 /// One wall probe at one output: blood pressure beside it, and (elastic wall) the free probe

@@ -29,10 +29,7 @@
 //! cargo run --release --example custom_traits [-- --n-across 24 --out out/custom_traits]
 //! ```
 
-#[path = "cases/cli.rs"]
-mod cli;
-#[path = "cases/figures.rs"]
-mod figures;
+use sphkit_cases::figures;
 
 use std::f64::consts::PI;
 
@@ -210,7 +207,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    cli::finish("custom_traits", run(&args));
+    sphkit_cases::finish("custom_traits", run(&args));
 }
 
 fn build(n: usize, h_factor: f64) -> Result<Simulation<2, WendlandC4>> {

@@ -18,9 +18,6 @@
 //! and, for a physical run, the surge front stays behind the Ritter (1892) dry-bed front
 //! `a + 2 sqrt(g H) t`, the upper bound of an inviscid shallow-water wave.
 
-#[path = "cases/cli.rs"]
-mod cli;
-
 use std::time::Instant;
 
 use clap::Parser;
@@ -69,7 +66,7 @@ fn main() {
         3 => run::<3>(&args),
         d => Err(sphkit::SphError::param("dim", d as f64, "must be 2 or 3")),
     };
-    cli::finish("dam_break", res);
+    sphkit_cases::finish("dam_break", res);
 }
 
 fn build<const D: usize>(dx: f64) -> sphkit::Result<Simulation<D, WendlandC2>> {

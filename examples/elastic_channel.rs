@@ -15,12 +15,9 @@
 //! cargo run --release --example elastic_channel [-- --youngs 30 --out out/elastic_channel --vtk]
 //! ```
 
-#[path = "cases/elastic_channel.rs"]
-mod case;
-#[path = "cases/cli.rs"]
-mod cli;
-#[path = "cases/figures.rs"]
-mod figures;
+use sphkit_cases::elastic_channel as case;
+
+use sphkit_cases::figures;
 
 use std::path::PathBuf;
 
@@ -67,7 +64,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    cli::finish("elastic_channel", run(&args));
+    sphkit_cases::finish("elastic_channel", run(&args));
 }
 
 fn run(args: &Args) -> sphkit::Result<bool> {

@@ -13,11 +13,7 @@
 //! cargo run --release --example fig5_birth_death_1d [-- --out out/fig5]
 //! ```
 
-#[path = "cases/figures.rs"]
-mod figures;
-
-#[path = "cases/cli.rs"]
-mod cli;
+use sphkit_cases::figures;
 
 use std::path::PathBuf;
 
@@ -51,7 +47,7 @@ const X_DEATH: f64 = 2.0;
 
 fn main() {
     let args = Args::parse();
-    cli::finish("fig5_birth_death_1d", run(&args));
+    sphkit_cases::finish("fig5_birth_death_1d", run(&args));
 }
 
 fn build(copy_once: bool) -> sphkit::Result<Simulation<1, QuinticSpline>> {

@@ -13,13 +13,8 @@
 //! cargo run --release --example fig6_lifecycle_2d [-- --out out/fig6 --full]
 //! ```
 
-#[path = "cases/channel.rs"]
-mod channel;
-#[path = "cases/figures.rs"]
-mod figures;
-
-#[path = "cases/cli.rs"]
-mod cli;
+use sphkit_cases::channel;
+use sphkit_cases::figures;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -51,7 +46,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    cli::finish("fig6_lifecycle_2d", run(&args));
+    sphkit_cases::finish("fig6_lifecycle_2d", run(&args));
 }
 
 fn snapshot(

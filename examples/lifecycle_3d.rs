@@ -10,13 +10,8 @@
 //! cargo run --release --example lifecycle_3d [-- --out out/lifecycle_3d --vtk --full]
 //! ```
 
-#[path = "cases/figures.rs"]
-mod figures;
-#[path = "cases/pipe.rs"]
-mod pipe;
-
-#[path = "cases/cli.rs"]
-mod cli;
+use sphkit_cases::figures;
+use sphkit_cases::pipe;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -52,7 +47,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    cli::finish("lifecycle_3d", run(&args));
+    sphkit_cases::finish("lifecycle_3d", run(&args));
 }
 
 fn side_view(

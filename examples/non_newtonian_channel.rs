@@ -18,10 +18,7 @@
 //! cargo run --release --example non_newtonian_channel [-- --model casson --n-across 24 --out out/nn]
 //! ```
 
-#[path = "cases/cli.rs"]
-mod cli;
-#[path = "cases/figures.rs"]
-mod figures;
+use sphkit_cases::figures;
 
 use std::fmt::Display;
 use std::time::Instant;
@@ -78,7 +75,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    cli::finish("non_newtonian_channel", run(&args));
+    sphkit_cases::finish("non_newtonian_channel", run(&args));
 }
 
 fn models(name: &str) -> Result<Vec<(&'static str, ShearViscosity)>> {

@@ -10,12 +10,8 @@
 //! cargo run --release --example oscillating_plate [-- --n 10 --out out/plate]
 //! ```
 
-#[path = "cases/cli.rs"]
-mod cli;
-#[path = "cases/figures.rs"]
-mod figures;
-#[path = "cases/plate.rs"]
-mod plate;
+use sphkit_cases::figures;
+use sphkit_cases::plate;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -67,7 +63,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    cli::finish("oscillating_plate", run(&args));
+    sphkit_cases::finish("oscillating_plate", run(&args));
 }
 
 fn run(args: &Args) -> sphkit::Result<bool> {

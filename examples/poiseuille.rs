@@ -8,11 +8,7 @@
 //! cargo run --release --example poiseuille [-- --n-across 40 --out out/poiseuille]
 //! ```
 
-#[path = "cases/poiseuille.rs"]
-mod case;
-
-#[path = "cases/cli.rs"]
-mod cli;
+use sphkit_cases::poiseuille as case;
 
 use std::io::Write;
 use std::time::Instant;
@@ -50,7 +46,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    cli::finish("poiseuille", run(&args));
+    sphkit_cases::finish("poiseuille", run(&args));
 }
 
 fn run(args: &Args) -> sphkit::Result<bool> {

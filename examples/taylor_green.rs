@@ -5,11 +5,7 @@
 //! cargo run --release --example taylor_green [-- --n 40 --t-end 1 --out out/tg]
 //! ```
 
-#[path = "cases/taylor_green.rs"]
-mod case;
-
-#[path = "cases/cli.rs"]
-mod cli;
+use sphkit_cases::taylor_green as case;
 
 use clap::Parser;
 use sphkit::output::VtkSeries;
@@ -48,7 +44,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    cli::finish("taylor_green", run(&args));
+    sphkit_cases::finish("taylor_green", run(&args));
 }
 
 fn run(args: &Args) -> sphkit::Result<bool> {

@@ -13,16 +13,9 @@
 //! cargo run --release --example womersley [-- --alpha 4.7 --n-across 20 | --pipe]
 //! ```
 
-#[path = "cases/channel.rs"]
-mod channel;
-#[path = "cases/cli.rs"]
-mod cli;
-#[path = "cases/figures.rs"]
-mod figures;
-#[path = "cases/pipe.rs"]
-mod pipe;
-#[path = "cases/womersley.rs"]
-mod womersley;
+
+use sphkit_cases::figures;
+use sphkit_cases::womersley;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -68,7 +61,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    cli::finish("womersley", run(&args));
+    sphkit_cases::finish("womersley", run(&args));
 }
 
 fn run(args: &Args) -> sphkit::Result<bool> {

@@ -1,11 +1,10 @@
-//! Coarse laminar backward-facing step at Re = 100 (examples/cases/step.rs: 10 particles per
+//! Coarse laminar backward-facing step at Re = 100 (cases/src/step.rs: 10 particles per
 //! step height, lifecycle inlet released half a spacing before the step edge, killers 12 h
 //! downstream, the relaxed summation scheme): the flow separates at the step, reattaches
 //! downstream of it within 10 % of Erturk's (2008) x_r/h = 2.922 (3.138, +7.4 %), and the
 //! channel keeps its particles. Both tests read one run.
 
-#[path = "../examples/cases/step.rs"]
-mod step;
+use sphkit_cases::step;
 
 /// The coarse Re 100 step, run once for both tests: its config, records and x_r/h.
 fn run_re_100() -> &'static (step::Config, step::Records, f64) {

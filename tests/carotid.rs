@@ -1,10 +1,9 @@
-//! The idealised carotid bifurcation (examples/cases/carotid.rs): the geometry has the
+//! The idealised carotid bifurcation (cases/src/carotid.rs): the geometry has the
 //! dimensions of validation.md section 6, its generated wall encloses the lumen, the inlet
 //! profile peaks where it should, and blood entering the empty vessel stays inside it; the same
 //! vessel read back from an STL surface mesh gives the same particles.
 
-#[path = "../examples/cases/carotid.rs"]
-mod carotid;
+use sphkit_cases::carotid;
 
 use sphkit::{LifeStatus, Vector};
 

@@ -4,10 +4,8 @@
 //! summation density and shifting; the step with an elastic steel wall, whose particles carry
 //! stress); a checkpoint of another set-up, another dimension or no checkpoint at all is refused.
 
-#[path = "../examples/cases/carotid.rs"]
-mod carotid;
-#[path = "../examples/cases/step.rs"]
-mod step;
+use sphkit_cases::carotid;
+use sphkit_cases::step;
 
 use sphkit::{Kernel, Simulation, SphError};
 

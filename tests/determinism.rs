@@ -1,10 +1,8 @@
 //! Results do not depend on the number of threads: each particle sums its own interactions in
 //! the sorted order of its neighbour list, so runs with 1 and 2 threads agree bit for bit.
 
-#[path = "../examples/cases/poiseuille.rs"]
-mod poiseuille;
-#[path = "../examples/cases/taylor_green.rs"]
-mod taylor_green;
+use sphkit_cases::poiseuille;
+use sphkit_cases::taylor_green;
 
 fn snapshot<const D: usize, K: sphkit::Kernel<D>>(sim: &sphkit::Simulation<D, K>) -> Vec<(u64, Vec<u64>)> {
     let p = sim.particles();

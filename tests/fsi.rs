@@ -1,12 +1,11 @@
 //! Fluid–structure interaction: a channel whose walls are free elastic layers on fixed ones
-//! (examples/cases/elastic_channel.rs, coarse). The fluid pressure compresses each wall by the
+//! (cases/src/elastic_channel.rs, coarse). The fluid pressure compresses each wall by the
 //! thin-layer amount `p t / M` (measured 0.92 and 1.10 times it at 10 across, E = 30 and 60;
 //! 1.21 at 20), no fluid particle gets through, and the flow stays Poiseuille; a wall twice as
 //! stiff gives the deflection its own modulus predicts, so the solid's stiffness, not the
 //! repulsive force, holds the fluid. A lone free wall particle, the carotid's probe, stays put.
 
-#[path = "../examples/cases/elastic_channel.rs"]
-mod case;
+use sphkit_cases::elastic_channel as case;
 
 #[test]
 fn elastic_walls_deflect_by_thin_layer_theory() {

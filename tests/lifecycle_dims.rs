@@ -2,8 +2,7 @@
 //! length sets the birth spacing: over 100 births the spacing along the flow is within 5 % of dx,
 //! and exactly dx with `Inlet::with_spacing`.
 
-#[path = "../examples/cases/pipe.rs"]
-mod pipe;
+use sphkit_cases::pipe;
 
 use sphkit::{LifeStatus, ParticleInit, Particles, SimulationBuilder, SolverParams, Vector};
 use sphkit_boundaries::{profiles, Inlet, Lifecycle, Outlet};

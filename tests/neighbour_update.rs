@@ -4,8 +4,7 @@
 //! the search) is compared with a brute-force search after every step, from the moment its
 //! first particles reach the outlet.
 
-#[path = "../examples/cases/step.rs"]
-mod step;
+use sphkit_cases::step;
 
 use sphkit::{BruteForce, Kernel, NeighbourList, NeighbourSearch};
 

@@ -1,11 +1,10 @@
-//! Coarse cantilever plate (examples/cases/plate.rs) with the example's set-up (V_f = 0.01,
+//! Coarse cantilever plate (cases/src/plate.rs) with the example's set-up (V_f = 0.01,
 //! hourglass control α = 5, no artificial stress): the clamp carries the bending moment, the
 //! plate rings at a period within the example's bounds of thin-plate theory already at 6
 //! particles across, the period error shrinks as the plate gets more particles across, and the
 //! amplitude is the linear theory's.
 
-#[path = "../examples/cases/plate.rs"]
-mod plate;
+use sphkit_cases::plate;
 
 /// Relative errors of the period and the amplitude against thin-plate theory.
 fn errors(n: usize) -> (f64, f64) {

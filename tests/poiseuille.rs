@@ -6,8 +6,7 @@
 //! `terms::morris_viscosity`). A viscosity off by 10 % would leave the steady profile 10 % off,
 //! a missing no-slip condition far more.
 
-#[path = "../examples/cases/poiseuille.rs"]
-mod case;
+use sphkit_cases::poiseuille as case;
 
 #[test]
 fn poiseuille_startup_20_across() {

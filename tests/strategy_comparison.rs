@@ -12,10 +12,8 @@
 //! * no fluid particle beyond the first wall layer at any sample, and the store's capacity stops
 //!   growing once the channel is full.
 
-#[path = "../examples/cases/bifurcation.rs"]
-mod bifurcation;
-#[path = "../examples/cases/channel.rs"]
-mod channel;
+use sphkit_cases::bifurcation;
+use sphkit_cases::channel;
 
 use channel::{Config, Samples, Strategy};
 use sphkit::{LifeStatus, SphError};

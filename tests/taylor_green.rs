@@ -1,8 +1,7 @@
 //! Taylor–Green vortex at Re = 100: the velocity amplitude at t = 1 must be within 5 % of the
 //! analytic decay exp(−8π²t/Re) = 0.454 (validation.md section 4).
 
-#[path = "../examples/cases/taylor_green.rs"]
-mod case;
+use sphkit_cases::taylor_green as case;
 
 #[test]
 fn taylor_green_decay_re100() {

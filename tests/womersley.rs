@@ -1,4 +1,4 @@
-//! Coarse Womersley channel (examples/cases/womersley.rs), four cycles, at α = 4.7 (the paper's
+//! Coarse Womersley channel (cases/src/womersley.rs), four cycles, at α = 4.7 (the paper's
 //! carotid value; 20 across, since at 16 across the centreline amplitude is 6.8 % of the peak
 //! too large) and α = 1 (20 across: at 16 across, since the Morris term lost its `0.01 h̄²`
 //! regularisation, the profile error is 11.4 % of the peak, and that coarse channel answers
@@ -9,12 +9,7 @@
 //! α = 4.7 channel lagged its inlet (voids opened behind it while the flow decelerated) and
 //! missed by 14 % of the peak.
 
-#[path = "../examples/cases/channel.rs"]
-mod channel;
-#[path = "../examples/cases/pipe.rs"]
-mod pipe;
-#[path = "../examples/cases/womersley.rs"]
-mod womersley;
+use sphkit_cases::womersley;
 
 fn check(alpha: f64, n_across: usize) {
     let out = womersley::run(

@@ -1,6 +1,6 @@
 //! Inlets and outlets built from a segment and from a disc give the particles, and then the
 //! births, of the ones the examples built by hand before this crate (the loops of
-//! `examples/cases/channel.rs` and `examples/cases/pipe.rs` as they were, kept here as the
+//! `the channel and pipe cases (`cases/src/channel.rs`, `cases/src/pipe.rs`) as they were before the geometry crate, kept here as the
 //! reference): the same places, statuses, groups, smoothing lengths and masses, and in a run
 //! from empty the same births and the same fluid.
 
@@ -35,7 +35,7 @@ fn same<const D: usize>(a: &[ParticleInit<D>], b: &[ParticleInit<D>]) {
     }
 }
 
-/// The 2D channel's inlet and outlet as `examples/cases/channel.rs` built them: new-borns at
+/// The 2D channel's inlet and outlet as the channel case built them: new-borns at
 /// `s = dx/2`, three columns of mothers behind, killers at the outlet, in the channel's turned
 /// frame.
 fn hand_built_channel(n_across: usize, angle: f64, velocity: &VelocityFn<2>) -> Vec<ParticleInit<2>> {
@@ -68,7 +68,7 @@ fn hand_built_channel(n_across: usize, angle: f64, velocity: &VelocityFn<2>) -> 
     inits
 }
 
-/// The 3D pipe's inlet and outlet as `examples/cases/pipe.rs` built them: mothers and
+/// The 3D pipe's inlet and outlet as the pipe case built them: mothers and
 /// new-borns cut from the global lattice, killers on the outlet's lattice sites and a ring
 /// half a spacing inside the wall.
 fn hand_built_pipe(n_radius: usize, length: f64, velocity: &VelocityFn<3>) -> Vec<ParticleInit<3>> {

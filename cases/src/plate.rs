@@ -1,8 +1,6 @@
 //! Oscillating cantilever plate (Gray, Monaghan & Swift 2001; validation.md section 5), shared
 //! by the `oscillating_plate` example and its coarse test.
 
-#![allow(dead_code)]
-
 use sphkit::geometry::lattice;
 use sphkit::{
     ArtificialStress, ArtificialViscosity, HourglassControl, ParticleInit, Particles, Result, Simulation,

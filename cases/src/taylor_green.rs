@@ -1,7 +1,5 @@
-//! 2D Taylor–Green vortex in the unit periodic box (validation.md section 4), shared by the
+//! 2D Taylor–Green vortex in the unit periodic box (validation.md section 4), used by the
 //! `taylor_green` example and its test.
-
-#![allow(dead_code)]
 
 use std::f64::consts::PI;
 

@@ -1,13 +1,11 @@
 //! A straight 2D channel at Poiseuille conditions, run with each boundary strategy (periodic,
-//! birth/death planes, lifecycle) and optionally rotated to an angle to both axes. Shared by the
+//! birth/death planes, lifecycle) and optionally rotated to an angle to both axes. Used by the
 //! strategy comparison tests and the `fig6_lifecycle_2d` example.
 //!
 //! Non-dimensional: width W = 1, length `length`, ν = 0.1, ρ0 = 1, centreline velocity 1
 //! (Re = U_mean W / ν ≈ 6.7). Inflow/outflow strategies prescribe the parabolic profile at the
 //! inlet and zero pressure at the outlet; the periodic strategy drives the same flow with the
 //! body force F = 8 ν u_max / W².
-
-#![allow(dead_code)]
 
 use sphkit::nalgebra::Rotation2;
 use sphkit::{LifeStatus, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};

@@ -3,8 +3,6 @@
 //! Text needs a TrueType font: DejaVu Sans from the system (or the file named by SPHKIT_FONT).
 //! Without one the figures are still drawn, only without captions and labels.
 
-#![allow(dead_code)]
-
 use std::path::Path;
 
 use plotters::prelude::*;

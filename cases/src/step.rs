@@ -1,4 +1,4 @@
-//! Backward-facing step (validation.md section 3), shared by the `backward_facing_step` example
+//! Backward-facing step (validation.md section 3), used by the `backward_facing_step` example
 //! and its coarse test: the laminar mode (Gartling 1990 geometry, Erturk 2008 data) and the
 //! paper's Re = 5000 case (section 5.1).
 //!
@@ -7,8 +7,6 @@
 //! profile through the lifecycle inlet 2 spacings before the step edge, `Re = U · 2h / ν`.
 //! Paper: the inlet 4H before the step, channel 5H wide, uniform inlet, `Re = U H / ν`.
 //! Killers at the outlet.
-
-#![allow(dead_code)]
 
 use sphkit::{
     GridAverage, LifeStatus, NearWallAverage, ParticleInit, Particles, Result, Resume, Simulation, SimulationBuilder,
@@ -132,7 +130,7 @@ pub struct Config {
     /// 3.216 (3.379 with the relaxed summation) against 3.112 (3.136) when they are released
     /// half a spacing before the edge, as the reference's profile is prescribed at the edge.
     pub inlet_lead: f64,
-    /// Relaxation time of the summation density in h/U ([`SummationDensity::relaxation`];
+    /// Relaxation time of the summation density in h/U ([`sphkit::SummationDensity::relaxation`];
     /// laminar default 0.1, 0 replaces it every step). Relaxed, the particle noise halves and
     /// x_r moves downstream at every Re (Re 400: about 7.3 against 6.35 once settled).
     pub summation_relaxation: f64,

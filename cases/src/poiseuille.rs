@@ -1,9 +1,7 @@
-//! Start-up of plane Poiseuille flow (Morris, Fox & Zhu 1997), shared by the `poiseuille`
+//! Start-up of plane Poiseuille flow (Morris, Fox & Zhu 1997), used by the `poiseuille`
 //! example and the coarse regression test.
 //!
 //! Plates at y = 0 and y = L, body force F along x, periodic in x, fluid at rest at t = 0.
-
-#![allow(dead_code)]
 
 use sphkit::geometry::lattice;
 use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};
@@ -11,13 +9,13 @@ use sphkit_boundaries::Periodic;
 use sphkit_kernels::AnyKernel;
 use sphkit_materials::NewtonianFluid;
 
-/// Channel width L [m].
+/// Channel width L (m).
 pub const L: f64 = 1e-3;
-/// Kinematic viscosity ν [m²/s].
+/// Kinematic viscosity ν (m²/s).
 pub const NU: f64 = 1e-6;
-/// Density ρ0 [kg/m³].
+/// Density ρ0 (kg/m³).
 pub const RHO0: f64 = 1000.0;
-/// Body force F [m/s²].
+/// Body force F (m/s²).
 pub const F: f64 = 2e-4;
 /// Steady centreline velocity v0 = F L²/(8ν).
 pub const V0: f64 = F * L * L / (8.0 * NU);
@@ -50,9 +48,9 @@ pub struct Config {
     pub kernel: AnyKernel,
     /// Smoothing length in units of dx.
     pub h_factor: f64,
-    /// Sound speed [m/s].
+    /// Sound speed (m/s).
     pub c0: f64,
-    /// Time taken as steady state [s].
+    /// Time taken as steady state (s).
     pub t_steady: f64,
     /// The wall velocity the viscous term sees.
     pub wall_viscosity: sphkit::WallViscosity,

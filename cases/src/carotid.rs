@@ -7,8 +7,6 @@
 //! dummy-particle layers (the kernel's support), mothers behind the CCA inlet, new-borns on its
 //! first layer with a Womersley profile, killers on both outlet discs. Starts empty.
 
-#![allow(dead_code)]
-
 use sphkit::geometry::lattice;
 use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SphError, Vector};
 use sphkit_boundaries::profiles::{VelocityFn, Womersley, WomersleyGeometry};

@@ -1,10 +1,8 @@
 //! A straight 3D pipe with a lifecycle inlet (mothers and new-borns on a disc) and outlet
-//! (killers on a disc), shared by the `lifecycle_3d` example and the dimension tests.
+//! (killers on a disc), used by the `lifecycle_3d` example and the dimension tests.
 //!
 //! Non-dimensional: radius R = 0.5, ν = 0.1, ρ0 = 1, centreline velocity 1 of the parabolic
 //! (Poiseuille) inlet profile.
-
-#![allow(dead_code)]
 
 use sphkit::geometry::lattice;
 use sphkit::{Particles, Result, Simulation, SimulationBuilder, Vector};
@@ -58,7 +56,7 @@ pub struct Flow {
     /// δ-SPH density diffusion and particle shifting.
     pub regularise: bool,
     /// With `regularise`: the summation density for interior adults, relaxed over this time
-    /// ([`SummationDensity::relaxation`]); `None` keeps the continuity density.
+    /// ([`sphkit::SummationDensity::relaxation`]); `None` keeps the continuity density.
     pub summation: Option<f64>,
 }
 

@@ -1,4 +1,4 @@
-//! Channel flow between elastic walls (fluid–structure interaction), shared by the
+//! Channel flow between elastic walls (fluid–structure interaction), used by the
 //! `elastic_channel` example and its test.
 //!
 //! Non-dimensional: width W = 1, periodic length 1, ρ = 1, ν = 0.1, c0 = 10, body force for a
@@ -6,8 +6,6 @@
 //! layers of the Jaumann elastic solid on `fixed_layers` fixed ones. The free part, of thickness
 //! t, is compressed by the fluid pressure p in uniaxial strain, so its inner face moves out by
 //! `δ = p t / M`, `M = K + 4G/3` (thin-layer theory of a wall on a rigid backing).
-
-#![allow(dead_code)]
 
 use sphkit::geometry::lattice;
 use sphkit::{

@@ -1,8 +1,6 @@
 //! A 2D Y-bifurcation: a parent channel along x splitting into two daughter channels at angles
 //! that are not parallel (and not perpendicular to one another), filled from empty through a
-//! lifecycle inlet. Shared by the strategy comparison tests.
-
-#![allow(dead_code)]
+//! lifecycle inlet. Used by the strategy comparison tests.
 
 use sphkit::geometry::lattice;
 use sphkit::{Particles, Result, Simulation, SimulationBuilder, SolverParams, Vector};

@@ -1,19 +1,17 @@
 //! Pulsatile channel flow driven by the lifecycle inlet with the analytic Womersley profile
-//! (validation.md section 2), shared by the `womersley` example and its coarse test.
+//! (validation.md section 2), used by the `womersley` example and its coarse test.
 //!
 //! Channel of width W = 1 (half-width h = 1/2), length 3W, quintic kernel, the lifecycle strategy
-//! of [`super::channel`]. The flow rate is `Q(t) = Q0 + Q1 cos ωt` with period 4; the viscosity
+//! of [`crate::channel`]. The flow rate is `Q(t) = Q0 + Q1 cos ωt` with period 4; the viscosity
 //! gives the requested α = h √(ω/ν). The channel starts full with the analytic profile at
 //! t = 0; the profile is compared over the middle third of the channel at ωt = 0 and π/2 of the
 //! last cycle run, and the centreline velocity over that cycle.
 //!
-//! The 3D variant is a pipe of radius R = 1/2 and length 3 (examples/cases/pipe.rs) with the
+//! The 3D variant is a pipe of radius R = 1/2 and length 3 (`crate::pipe`) with the
 //! pipe's Womersley profile (Bessel functions of i^{3/2} α r/R), the volume flow
 //! `Q0 + Q1 cos ωt` with the same mean centreline velocity 0.75 and ratio Q1/Q0; its profile is
 //! binned in rings one spacing wide and compared with the analytic solution averaged over the
 //! same particles.
-
-#![allow(dead_code)]
 
 use std::f64::consts::PI;
 
@@ -22,8 +20,8 @@ use sphkit::{LifeStatus, Result, Simulation, SphError, Vector};
 use sphkit_boundaries::profiles::{Womersley, WomersleyGeometry};
 use sphkit_kernels::QuinticSpline;
 
-use super::channel::{self, Config as ChannelConfig, Flow, Strategy, W};
-use super::pipe;
+use crate::channel::{self, Config as ChannelConfig, Flow, Strategy, W};
+use crate::pipe;
 
 /// Period of the pulsation.
 pub const PERIOD: f64 = 4.0;
