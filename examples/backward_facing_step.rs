@@ -30,18 +30,13 @@
 //! cargo run --release --example backward_facing_step [-- --full | --re 100 | --elastic-wall]
 //! ```
 
-use sphkit_cases::figures;
-use sphkit_cases::step;
-
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use plotters::style::RGBColor;
 use sphkit::output::VtkSeries;
-use sphkit::{LifeStatus, Simulation, SphError};
-use sphkit_kernels::QuinticSpline;
+use sphkit::SphError;
+use sphkit_cases::step;
 
 #[derive(Parser, Debug)]
 #[command(about = "Backward-facing step: the paper's Re 5000 case, or the laminar mode against Erturk (2008)")]
@@ -119,10 +114,6 @@ fn main() {
     sphkit_cases::finish("backward_facing_step", run(&args));
 }
 
-fn out_err(path: &Path, e: impl std::fmt::Display) -> SphError {
-    SphError::Output(format!("{}: {e}", path.display()))
-}
-
 fn run(args: &Args) -> sphkit::Result<bool> {
     let mut cfg = match args.re {
         Some(re) => step::Config::new(re),
@@ -138,79 +129,40 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     if let Some(n) = args.n {
         cfg.n = n;
     }
-    if let Some(r) = args.h_ratio {
-        sphkit::error::check_positive("h_ratio", r)?;
-        cfg.h_ratio = r;
-    }
+    cfg.h_ratio = args.h_ratio.unwrap_or(cfg.h_ratio);
     cfg.regularise |= args.regularise;
     if args.regularise || args.continuity {
         cfg.summation = false;
     }
     if args.per_pair_wall {
-        if cfg.is_paper() {
-            return Err(SphError::param(
-                "per_pair_wall",
-                1.0,
-                "the per-pair wall no-slip is offered in the laminar mode",
-            ));
-        }
         cfg.wall_viscosity = sphkit::WallViscosity::PerPair;
     }
     // SolverParams::validate refuses a negative or non-finite τ when the run is built.
     if let Some(tau) = args.summation_relaxation {
         if !cfg.summation {
-            return Err(SphError::param(
-                "summation_relaxation",
-                tau,
-                "relaxes the summation density of the laminar mode's default scheme",
-            ));
+            let why = "relaxes the summation density of the laminar mode's default scheme";
+            return Err(SphError::param("summation_relaxation", tau, why));
         }
         cfg.summation_relaxation = tau;
     }
-    if let Some(lead) = args.inlet_lead {
-        sphkit::error::check_non_negative("inlet_lead", lead)?;
-        if cfg.is_paper() {
-            return Err(SphError::param("inlet_lead", lead, "the inlet lead belongs to the laminar mode"));
-        }
-        cfg.inlet_lead = lead;
-    }
-    if let Some(p) = args.background {
-        cfg.background = p;
-    }
-    if let Some(l) = args.length {
-        cfg.geometry.length = l;
-    }
+    cfg.inlet_lead = args.inlet_lead.unwrap_or(cfg.inlet_lead);
+    cfg.background = args.background.unwrap_or(cfg.background);
+    cfg.geometry.length = args.length.unwrap_or(cfg.geometry.length);
     if let Some(t) = args.t_end {
-        cfg.t_end = t;
-        cfg.t_average = 0.5 * t;
+        (cfg.t_end, cfg.t_average) = (t, 0.5 * t);
     }
     if args.elastic_wall {
-        if !cfg.is_paper() {
-            return Err(SphError::param("elastic_wall", 1.0, "the elastic wall belongs to the paper's Re 5000 case"));
-        }
         cfg.elastic = Some(step::ElasticWall::paper_steel());
     }
+    // step::build refuses the options of the other mode (Config::validate).
     let mut sim = step::build(&cfg)?;
-    let wall_kind = match (cfg.elastic, cfg.wall_viscosity) {
-        (Some(_), _) => "elastic steel wall",
-        (None, sphkit::WallViscosity::PerPair) => "rigid walls (per-pair no-slip)",
-        (None, sphkit::WallViscosity::Extrapolated) => "rigid walls",
-    };
-    let scheme = if cfg.summation && cfg.summation_relaxation > 0.0 {
-        format!("summation density in the interior relaxed over {} h/U, shifting, δ-SPH", cfg.summation_relaxation)
-    } else if cfg.summation {
-        "summation density in the interior, shifting, δ-SPH".to_string()
-    } else if cfg.regularise {
-        "continuity density, shifting, δ-SPH".to_string()
-    } else {
-        "continuity density".to_string()
-    };
     println!(
-        "backward_facing_step: Re {}, {} particles ({} per step height, h = {} dx), {wall_kind}, {scheme}, inlet {:.3} h before the step, downstream length {} h, ν = {:.2e}, c0 = {}, dt = {:.3e}, t_end = {} h/U (average from {})",
+        "backward_facing_step: Re {}, {} particles ({} per step height, h = {} dx), {}, inlet {:.3} h before the step, downstream length {} h, ν = {:.2e}, c0 = {}, dt = {:.3e}, t_end = {} h/U (average from {})",
         cfg.re,
         sim.particles().len(),
         cfg.n,
         cfg.h_ratio,
+        cfg.describe(),
         cfg.upstream(),
         cfg.geometry.length,
         cfg.nu(),
@@ -226,7 +178,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
             cfg.t_end / (0.25 * cfg.h_ratio * cfg.dx() / (cfg.c0() + 1.5 * cfg.u_max()))
         );
     }
-    std::fs::create_dir_all(&args.out).map_err(|e| out_err(&args.out, e))?;
+    std::fs::create_dir_all(&args.out).map_err(|e| SphError::Output(format!("{}: {e}", args.out.display())))?;
     let series = if args.vtk { Some(VtkSeries::new(&args.out, "step")?) } else { None };
     let bar = ProgressBar::new(cfg.t_end.ceil() as u64);
     bar.set_style(ProgressStyle::with_template("{bar:40} t = {pos}/{len} h/U [{elapsed_precise} / {eta}]").unwrap());
@@ -272,7 +224,9 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         println!("  largest displacement of the free wall layer: {moved:.3e} H ({:.3e} mm)", moved * step::PAPER_H_MM);
     }
     let xr = rec.wall.reattachment(3);
-    figures_and_csv(args, &cfg, &sim, &rec, xr)?;
+    let files: Vec<String> =
+        step::write_outputs(&args.out, &cfg, &sim, &rec, xr)?.iter().map(|p| p.display().to_string()).collect();
+    println!("  figures and CSV: {}", files.join(", "));
 
     let xr_text = xr.map_or("none".to_string(), |x| format!("{x:.3}"));
     let left = sim.fluid_outside(|x| !cfg.left_domain(x));
@@ -305,145 +259,4 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         ),
     }
     Ok(ok)
-}
-
-fn figures_and_csv(
-    args: &Args,
-    cfg: &step::Config,
-    sim: &Simulation<2, QuinticSpline>,
-    rec: &step::Records,
-    xr: Option<f64>,
-) -> sphkit::Result<()> {
-    let g = cfg.geometry;
-    let (xs, ys) = ((-cfg.upstream() - 0.5, g.length + 0.5), (-0.4, g.top + 0.4));
-    let profile = rec.wall.profile();
-    let csv_path = args.out.join("wall_velocity.csv");
-    let mut csv = std::fs::File::create(&csv_path).map_err(|e| out_err(&csv_path, e))?;
-    let _ = writeln!(csv, "x_over_h,mean_u_over_U");
-    for (x, u) in &profile {
-        let _ = writeln!(csv, "{x},{u}");
-    }
-    let fig_wall = args.out.join("wall_velocity.png");
-    let mut curves = vec![("u = 0", vec![(0.0, 0.0), (g.length, 0.0)], RGBColor(0, 0, 0))];
-    let reference = if cfg.is_paper() { Some(6.0) } else { step::erturk(cfg.re) };
-    if let Some(x) = reference {
-        let label = if cfg.is_paper() { "experiment Xr" } else { "Erturk x_r" };
-        curves.push((label, vec![(x, -0.1), (x, 0.1)], RGBColor(40, 40, 200)));
-    }
-    if let Some(x) = xr {
-        curves.push(("SPH x_r", vec![(x, -0.1), (x, 0.1)], RGBColor(200, 40, 40)));
-    }
-    figures::lines(
-        &fig_wall,
-        "near-wall velocity behind the step (time average)",
-        "x / h",
-        "u / U",
-        &curves,
-        &[("SPH, first particle row", profile, RGBColor(200, 40, 40))],
-    )?;
-
-    let p = sim.particles();
-    let walls: Vec<(f64, f64, RGBColor)> = p
-        .alive_indices()
-        .filter(|&i| !p.status()[i].is_fluid_like() || p.material()[i] != 0)
-        .map(|i| (p.pos()[i][0], p.pos()[i][1], figures::status_colour(p.status()[i])))
-        .collect();
-    let field = |value: &dyn Fn(usize) -> f64| -> Vec<(f64, f64, RGBColor)> {
-        let mut pts = walls.clone();
-        pts.extend(
-            p.alive_indices()
-                .filter(|&i| p.status()[i].is_fluid_like() && p.material()[i] == 0)
-                .map(|i| (p.pos()[i][0], p.pos()[i][1], figures::ramp(value(i)))),
-        );
-        pts
-    };
-    // Paper Fig. 10: velocity along the flow.
-    let u_scale = 1.5 * cfg.u_max();
-    let fig_u = args.out.join("velocity_u.png");
-    figures::scatter(
-        &fig_u,
-        &format!("velocity along the channel at t = {:.0} H/U", sim.time()),
-        &figures::Frame::axes("x / H", "y / H").with_bar("u / U", -u_scale, u_scale),
-        &field(&|i| p.vel()[i][0] / u_scale),
-        xs,
-        ys,
-        (1600, 0),
-        &[],
-        2,
-    )?;
-    // Paper Fig. 14: pressure relative to the outlet (where it is the background pressure).
-    let p_out = cfg.background;
-    let p_scale = p
-        .alive_indices()
-        .filter(|&i| p.status()[i] == LifeStatus::Adult && p.material()[i] == 0)
-        .map(|i| (p.p()[i] - p_out).abs())
-        .fold(0.0, f64::max)
-        .max(1e-12);
-    let fig_p = args.out.join("pressure.png");
-    figures::scatter(
-        &fig_p,
-        &format!("pressure relative to the outlet at t = {:.0} H/U", sim.time()),
-        &figures::Frame::axes("x / H", "y / H").with_bar("(p − p_out) / ρU²", -p_scale, p_scale),
-        &field(&|i| (p.p()[i] - p_out) / p_scale),
-        xs,
-        ys,
-        (1600, 0),
-        &[],
-        2,
-    )?;
-    // Paper Fig. 12: the eddy, as time-averaged velocity vectors.
-    let cells = rec.field.cells();
-    let v_max = cells.iter().map(|c| c.1.norm()).fold(0.0, f64::max).max(1e-12);
-    // Length ∝ √|v|, so that the slow eddy behind the step shows beside the fast jet.
-    let arrows: Vec<_> = cells
-        .iter()
-        .filter(|(_, v)| v.norm() > 0.0)
-        .map(|(c, v)| {
-            let len = 0.9 * rec.field.cell() * (v.norm() / v_max).sqrt();
-            ((c[0], c[1]), (v[0] / v.norm() * len, v[1] / v.norm() * len))
-        })
-        .collect();
-    let fig_v = args.out.join("velocity_vectors.png");
-    figures::arrows(
-        &fig_v,
-        &format!(
-            "time-averaged velocity, t = {}–{} H/U (length ∝ √|v|, longest {v_max:.2} U)",
-            cfg.t_average, cfg.t_end
-        ),
-        &figures::Frame::axes("x / H", "y / H"),
-        &arrows,
-        &walls,
-        xs,
-        ys,
-        1600,
-    )?;
-    // Paper Fig. 15: pressure at the step edge over time.
-    let edge_csv = args.out.join("step_edge_pressure.csv");
-    let mut csv = std::fs::File::create(&edge_csv).map_err(|e| out_err(&edge_csv, e))?;
-    let (t_unit, p_unit) =
-        if cfg.is_paper() { (step::PAPER_H_MM / step::PAPER_U_MM_S, step::PAPER_RHO_U2) } else { (1.0, 1.0) };
-    let _ = writeln!(csv, "t_over_H_per_U,p_over_rho_U2,t_s,p_Pa");
-    for &(t, pr) in &rec.edge_pressure {
-        let _ = writeln!(csv, "{t},{pr},{},{}", t * t_unit, pr * p_unit);
-    }
-    let fig_edge = args.out.join("step_edge_pressure.png");
-    figures::lines(
-        &fig_edge,
-        "pressure at the step edge (relative to the outlet)",
-        "t [H/U]",
-        "p / (ρU²)",
-        &[("SPH", rec.edge_pressure.clone(), RGBColor(200, 40, 40))],
-        &[],
-    )?;
-    println!(
-        "  figures {}, {}, {}, {}, {}; CSV {}, {}",
-        fig_u.display(),
-        fig_v.display(),
-        fig_p.display(),
-        fig_edge.display(),
-        fig_wall.display(),
-        csv_path.display(),
-        edge_csv.display()
-    );
-    Ok(())
 }

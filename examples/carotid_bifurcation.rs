@@ -23,18 +23,14 @@
 //! cargo run --release --example carotid_bifurcation [-- --full --vtk --out out/carotid]
 //! ```
 
-use sphkit_cases::carotid;
-
-use sphkit_cases::figures;
-
-use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use plotters::style::RGBColor;
 use sphkit::output::VtkSeries;
-use sphkit::{LifeStatus, SphError, Vector};
+use sphkit::{LifeStatus, SphError};
+use sphkit_cases::carotid::{self, record, record::Record};
+use sphkit_geometry::mesh::TriMesh;
 use sphkit_materials::ShearViscosity;
 
 #[derive(Parser, Debug)]
@@ -103,10 +99,7 @@ struct Progress {
     key: String,
     /// Outputs done.
     done: usize,
-    samples: Vec<Sample>,
-    last_in: f64,
-    last_out: Vec<f64>,
-    leaked: usize,
+    record: Record,
     systole_fig: Option<PathBuf>,
     series: Option<VtkSeries>,
 }
@@ -116,66 +109,33 @@ fn main() {
     sphkit_cases::finish("carotid_bifurcation", run(&args));
 }
 
-/// One wall probe at one output: blood pressure beside it, and (elastic wall) the free probe
-/// particle's displacement (mm) and von Mises stress (Pa).
-type ProbeSample = (Option<f64>, Option<(f64, f64)>);
-
-/// One output sample.
-#[derive(serde::Serialize, serde::Deserialize)]
-struct Sample {
-    t: f64,
-    q_in: f64,
-    q_out: Vec<f64>,
-    p_apex: Option<f64>,
-    fluid: usize,
-    /// Per wall probe.
-    probes: Vec<ProbeSample>,
+fn config(args: &Args) -> sphkit::Result<carotid::Config> {
+    let mut cfg = carotid::Config::new();
+    cfg.dx = args.dx.unwrap_or(if args.full { 0.5 } else { cfg.dx });
+    cfg.t_fill = args.t_fill.unwrap_or(cfg.t_fill);
+    (cfg.wall_layers, cfg.elastic_wall, cfg.wall_damping) = (args.wall_layers, args.elastic_wall, args.wall_damping);
+    cfg.blood = match args.blood.as_str() {
+        "newtonian" => None,
+        name => Some(ShearViscosity::blood_fit(name)?),
+    };
+    if args.checkpoint_every == 0 {
+        return Err(SphError::param("checkpoint-every", 0.0, "must be at least 1 output"));
+    }
+    cfg.validate()?;
+    Ok(cfg)
 }
 
 fn run(args: &Args) -> sphkit::Result<bool> {
-    let mut cfg = carotid::Config::new();
-    if args.full {
-        cfg.dx = 0.5;
-    }
-    cfg.dx = args.dx.unwrap_or(cfg.dx);
-    cfg.t_fill = args.t_fill.unwrap_or(cfg.t_fill);
-    if args.wall_layers == 0 {
-        return Err(SphError::param("wall-layers", 0.0, "the vessel needs at least one layer of wall particles"));
-    }
-    cfg.wall_layers = args.wall_layers;
-    cfg.elastic_wall = args.elastic_wall;
-    if args.wall_damping != 0.0 && !args.elastic_wall {
-        return Err(SphError::param(
-            "wall-damping",
-            args.wall_damping,
-            "needs --elastic-wall (a rigid wall has nothing to damp)",
-        ));
-    }
-    cfg.wall_damping = args.wall_damping;
-    cfg.blood = match args.blood.as_str() {
-        "newtonian" => None,
-        "carreau-yasuda" => Some(ShearViscosity::carreau_cho_kensey_1991()),
-        "cross" => Some(ShearViscosity::cross_cho_kensey_1991()),
-        "casson" => Some(ShearViscosity::casson_hemelb()),
-        "power-law" => Some(ShearViscosity::power_law_johnston_2004()),
-        other => {
-            return Err(SphError::UnknownName {
-                kind: "blood model".into(),
-                name: other.into(),
-                known: "newtonian, carreau-yasuda, cross, casson, power-law".into(),
-            })
-        }
-    };
+    let cfg = config(args)?;
     if cfg.elastic_wall {
         println!("  --elastic-wall: the wall's P-wave speed makes the time step about 16 times smaller");
     }
     if let Some(path) = &args.write_stl {
         let mesh = carotid::Geometry::idealised().to_mesh(0.5)?;
         mesh.write_stl(path)?;
+        let (n, patches) = (mesh.triangles().len(), mesh.patches().join(", "));
         println!(
-            "carotid_bifurcation: wrote the idealised vessel, {} triangles in patches {}, to {}",
-            mesh.triangles().len(),
-            mesh.patches().join(", "),
+            "carotid_bifurcation: wrote the idealised vessel, {n} triangles in patches {patches}, to {}",
             path.display()
         );
         return Ok(true);
@@ -183,11 +143,11 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let geometry = if args.stl.is_empty() {
         carotid::Geometry::idealised()
     } else {
-        let mesh = sphkit_geometry::mesh::TriMesh::read_stl_files(&args.stl)?;
-        let g = carotid::Geometry::from_mesh(mesh)?;
+        let g = carotid::Geometry::from_mesh(TriMesh::read_stl_files(&args.stl)?)?;
+        let files: Vec<String> = args.stl.iter().map(|p| p.display().to_string()).collect();
         println!(
             "  vessel from {}: inlet radius {:.2} mm, outlets {}, apex probe at {:.2?}",
-            args.stl.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+            files.join(", "),
             g.inlet.radius,
             g.outlet_names.join(", "),
             g.apex.as_slice()
@@ -202,6 +162,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         let p = sim.particles();
         p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Wall || p.material()[i] == 1).count()
     };
+    let t_end = cfg.t_fill + args.beat * carotid::BEAT;
     println!(
         "carotid_bifurcation: {} particles ({walls} wall), dx = {} mm{}, inlet α = {:.2}, mean CCA flow {:.2} mL/s, dt = {:.2e} s, {:.0} steps",
         sim.particles().len(),
@@ -210,130 +171,47 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         womersley.alpha(),
         q0 * 1e-3,
         sim.dt(),
-        (cfg.t_fill + args.beat * carotid::BEAT) / sim.dt()
+        t_end / sim.dt()
     );
     std::fs::create_dir_all(&args.out).map_err(|e| SphError::Output(format!("{}: {e}", args.out.display())))?;
-    let mut series = if args.vtk { Some(VtkSeries::new(&args.out, "carotid")?) } else { None };
-    if args.checkpoint_every == 0 {
-        return Err(SphError::param("checkpoint-every", 0.0, "must be at least 1 output"));
-    }
-    let key = format!(
-        "dx {} t_fill {} beat {} wall_layers {} elastic_wall {} wall_damping {} stl {:?} vtk {} out {} blood {}",
-        cfg.dx,
-        cfg.t_fill,
-        args.beat,
-        cfg.wall_layers,
-        cfg.elastic_wall,
-        cfg.wall_damping,
-        args.stl,
-        args.vtk,
-        args.out.display(),
-        args.blood
-    );
-    let t_end = cfg.t_fill + args.beat * carotid::BEAT;
+    // Everything that shapes the run (not where its checkpoints go): a restart with another is refused.
+    let key = format!("{cfg:?} beat {} stl {:?} vtk {} out {}", args.beat, args.stl, args.vtk, args.out.display());
     let n_samples = (t_end / cfg.every).round() as usize;
     let bar = ProgressBar::new(n_samples as u64);
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} outputs [{elapsed_precise} / {eta}]").unwrap());
-    // Probe a spacing upstream of the flow divider's apex.
-    let probe = geo.apex + geo.apex_inward * cfg.dx;
-    // Blood pressure a spacing inside the lumen from each wall probe, along −∇(signed distance).
-    let probe_points: Vec<Vector<3>> = geo
-        .wall_probes
-        .iter()
-        .map(|(name, x)| {
-            let inward = if name == "apex" { geo.apex_inward } else { -geo.normal(x, 0.05 * cfg.dx) };
-            x + inward * cfg.dx
-        })
-        .collect();
-    // By id: the store is re-sorted by cell as the run goes, so slots change hands.
-    let probe_ids: Vec<Option<u64>> = {
-        let p = sim.particles();
-        (0..geo.wall_probes.len())
-            .map(|k| {
-                p.alive_indices()
-                    .find(|&i| p.group()[i] == carotid::PROBE_GROUP + k as u32 && p.material()[i] == 1)
-                    .map(|i| p.id()[i])
-            })
-            .collect()
+    let mut progress = Progress {
+        key: key.clone(),
+        done: 0,
+        record: Record::new(&sim, &geo, &cfg),
+        systole_fig: None,
+        series: if args.vtk { Some(VtkSeries::new(&args.out, "carotid")?) } else { None },
     };
-    let mut samples: Vec<Sample> = Vec::new();
-    let (mut last_in, mut last_out) = (0.0, vec![0.0; names.len()]);
-    let mut leaked = 0usize;
-    let mut systole_fig = None;
-    let mut done = 0;
     if let Some(path) = &args.restart {
-        let p: Progress = sim.restore_checkpoint(path)?;
-        if p.key != key {
-            return Err(SphError::Checkpoint {
-                path: path.display().to_string(),
-                reason: format!("written by a run with other arguments:\n  checkpoint {}\n  here       {key}", p.key),
-            });
+        progress = sim.restore_checkpoint(path)?;
+        if progress.key != key {
+            let reason =
+                format!("written by a run with other arguments:\n  checkpoint {}\n  here       {key}", progress.key);
+            return Err(SphError::Checkpoint { path: path.display().to_string(), reason });
         }
-        (done, samples, last_in, last_out, leaked, systole_fig) =
-            (p.done, p.samples, p.last_in, p.last_out, p.leaked, p.systole_fig);
-        series = p.series;
+        let done = progress.done;
         println!("  restarted from {} at t = {:.2} s, output {done} of {n_samples}", path.display(), sim.time());
         bar.set_position(done as u64);
     }
-    for k in done + 1..=n_samples {
+    for k in progress.done + 1..=n_samples {
         let t = k as f64 * cfg.every;
         sim.run_until(t)?;
-        let (m_in, m_out) = {
-            let s = stats.lock().unwrap();
-            (s.inlets[0].net_mass(), s.outlets.iter().map(|o| o.total_mass).collect::<Vec<_>>())
-        };
-        let to_q = |dm: f64| dm / carotid::RHO / cfg.every;
-        let p = sim.particles();
-        // Blood only: the wall material's particles (`--elastic-wall`) are adults too.
-        let blood = |i: usize| p.material()[i] == 0;
-        let fluid = p.alive_indices().filter(|&i| p.status()[i].is_fluid_like() && blood(i)).count();
-        leaked = leaked.max(
-            p.alive_indices()
-                .filter(|&i| {
-                    p.status()[i] == LifeStatus::Adult && blood(i) && geo.signed_distance(&p.pos()[i]) > cfg.dx
-                })
-                .count(),
-        );
-        samples.push(Sample {
-            t,
-            q_in: to_q(m_in - last_in),
-            q_out: m_out.iter().zip(&last_out).map(|(a, b)| to_q(a - b)).collect(),
-            p_apex: sim.probe_pressure(&probe),
-            fluid,
-            probes: probe_points
-                .iter()
-                .zip(&probe_ids)
-                .map(|(x, id)| {
-                    let solid = id
-                        .and_then(|id| p.slot_of_id(id))
-                        .map(|i| ((p.pos()[i] - p.init_pos()[i]).norm(), von_mises(&p.stress()[i])));
-                    (sim.probe_pressure(x), solid)
-                })
-                .collect(),
-        });
-        (last_in, last_out) = (m_in, m_out);
-        if let Some(s) = series.as_mut() {
+        progress.record.sample(t, &sim, &stats, &geo);
+        progress.done = k;
+        if let Some(s) = progress.series.as_mut() {
             s.write(sim.particles(), t)?;
         }
         // Paper Fig. 20: velocity magnitude on the mid-plane at systole.
-        if systole_fig.is_none() && t >= cfg.t_fill + carotid::SYSTOLE - 1e-9 {
-            systole_fig = Some(mid_plane(args, &sim, cfg.dx, geo.inlet.centre[1], t - cfg.t_fill)?);
+        if progress.systole_fig.is_none() && t >= cfg.t_fill + carotid::SYSTOLE - 1e-9 {
+            let y_mid = geo.inlet.centre[1];
+            progress.systole_fig = Some(record::mid_plane(&args.out, &sim, cfg.dx, y_mid, t - cfg.t_fill)?);
         }
-        if let Some(path) = &args.checkpoint {
-            if k % args.checkpoint_every == 0 || k == n_samples {
-                let progress = Progress {
-                    key: key.clone(),
-                    done: k,
-                    samples: std::mem::take(&mut samples),
-                    last_in,
-                    last_out: last_out.clone(),
-                    leaked,
-                    systole_fig: systole_fig.clone(),
-                    series: series.clone(),
-                };
-                sim.write_checkpoint(path, &progress)?;
-                samples = progress.samples;
-            }
+        if let Some(path) = args.checkpoint.as_ref().filter(|_| k % args.checkpoint_every == 0 || k == n_samples) {
+            sim.write_checkpoint(path, &progress)?;
         }
         bar.inc(1);
     }
@@ -347,162 +225,32 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         tm.particle_steps as f64 / tm.total.as_secs_f64()
     );
 
-    let csv_path = args.out.join("carotid.csv");
-    let mut csv =
-        std::fs::File::create(&csv_path).map_err(|e| SphError::Output(format!("{}: {e}", csv_path.display())))?;
-    let heads: Vec<String> = names.iter().map(|n| format!("q_{}_mm3_s", n.to_lowercase())).collect();
-    let _ = writeln!(csv, "t_s,beat_time_s,q_cca_mm3_s,{},p_bifurcation_Pa,fluid_particles", heads.join(","));
-    for s in &samples {
-        let p = s.p_apex.map_or(String::new(), |p| p.to_string());
-        let q: Vec<String> = s.q_out.iter().map(|q| q.to_string()).collect();
-        let _ = writeln!(csv, "{},{},{},{},{p},{}", s.t, s.t - cfg.t_fill, s.q_in, q.join(","), s.fluid);
-    }
-    // The recorded beat.
-    let beat: Vec<&Sample> = samples.iter().filter(|s| s.t > cfg.t_fill + 1e-9).collect();
-    let volumes: Vec<f64> = (0..names.len()).map(|k| beat.iter().map(|s| s.q_out[k]).sum::<f64>()).collect();
-    let v_in: f64 = beat.iter().map(|s| s.q_in).sum();
+    let record = &progress.record;
+    let written = record.write(&args.out, &geo, &womersley, args.elastic_wall)?;
+    let (v_in, volumes) = record.beat_volumes();
     let v_out: f64 = volumes.iter().sum();
-    let pressure: Vec<(f64, f64)> = beat.iter().filter_map(|s| s.p_apex.map(|p| (s.t - cfg.t_fill, p))).collect();
-    let peak_p = pressure.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
-    let fig_p = args.out.join("bifurcation_pressure.png");
-    // A short run may end before the blood reaches the apex: say so rather than stop on an
-    // empty chart (the check below then fails the run), and leave no stale figure behind.
-    if pressure.is_empty() {
-        println!("  no blood at the apex during the recorded beat: no pressure figure");
-        let _ = std::fs::remove_file(&fig_p);
-    } else {
-        figures::lines(
-            &fig_p,
-            "pressure at the bifurcation apex (relative to the outlets)",
-            "time in the beat [s]",
-            "p [Pa]",
-            &[("SPH", pressure.clone(), RGBColor(200, 40, 40))],
-            &[],
-        )?;
-    }
-    let series_of = |f: &dyn Fn(&Sample) -> f64| -> Vec<(f64, f64)> {
-        beat.iter().map(|s| (s.t - cfg.t_fill, f(s) * 1e-3)).collect()
-    };
-    let inflow: Vec<(f64, f64)> =
-        (0..=80).map(|k| k as f64 * 0.01).map(|t| (t, womersley.flow_rate(t + cfg.t_fill) * 1e-3)).collect();
-    let fig_q = args.out.join("outlet_flow.png");
-    let colours = [
-        RGBColor(200, 40, 40),
-        RGBColor(40, 80, 220),
-        RGBColor(40, 160, 60),
-        RGBColor(160, 60, 160),
-        RGBColor(200, 140, 20),
-    ];
-    figures::lines(
-        &fig_q,
-        "flow rate over the beat",
-        "time in the beat [s]",
-        "Q [mL/s]",
-        &[("prescribed CCA inflow", inflow, RGBColor(0, 0, 0))],
-        &std::iter::once(("CCA births", series_of(&|s| s.q_in), RGBColor(120, 120, 120)))
-            .chain(
-                names
-                    .iter()
-                    .enumerate()
-                    .map(|(k, n)| (n.as_str(), series_of(&|s| s.q_out[k]), colours[k % colours.len()])),
-            )
-            .collect::<Vec<_>>(),
-    )?;
-    let probes_csv = args.out.join("wall_probes.csv");
-    let mut pcsv =
-        std::fs::File::create(&probes_csv).map_err(|e| SphError::Output(format!("{}: {e}", probes_csv.display())))?;
-    let mut head = vec!["t_s".to_string(), "beat_time_s".to_string()];
-    for (name, _) in &geo.wall_probes {
-        head.push(format!("p_blood_{name}_Pa"));
-        if args.elastic_wall {
-            head.push(format!("displacement_{name}_mm"));
-            head.push(format!("von_mises_{name}_Pa"));
-        }
-    }
-    let _ = writeln!(pcsv, "{}", head.join(","));
-    let show = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
-    for s in &samples {
-        let mut row = vec![s.t.to_string(), (s.t - cfg.t_fill).to_string()];
-        for (pb, solid) in &s.probes {
-            row.push(show(*pb));
-            if args.elastic_wall {
-                row.push(show(solid.map(|v| v.0)));
-                row.push(show(solid.map(|v| v.1)));
-            }
-        }
-        let _ = writeln!(pcsv, "{}", row.join(","));
-    }
-    let probe_series: Vec<figures::Series> = geo
-        .wall_probes
-        .iter()
-        .enumerate()
-        .map(|(k, (name, _))| {
-            let pts = beat.iter().filter_map(|s| s.probes[k].0.map(|p| (s.t - cfg.t_fill, p))).collect();
-            (name.as_str(), pts, colours[k % colours.len()])
-        })
-        .collect();
-    let fig_probes = args.out.join("wall_probes.png");
-    if probe_series.iter().all(|s| s.1.is_empty()) {
-        println!("  no blood beside the wall probes during the recorded beat: no probe figure");
-        let _ = std::fs::remove_file(&fig_probes);
-    } else {
-        figures::lines(
-            &fig_probes,
-            "blood pressure beside the wall probes (relative to the outlets)",
-            "time in the beat [s]",
-            "p [Pa]",
-            &probe_series,
-            &[],
-        )?;
-    }
+    let pressure = record.apex_pressure();
+    let leaked = record.leaked;
     if args.elastic_wall {
-        let moved: Vec<String> = geo
-            .wall_probes
-            .iter()
-            .enumerate()
-            .map(|(k, (name, _))| {
-                let d = beat.iter().filter_map(|s| s.probes[k].1.map(|v| v.0)).fold(0.0, f64::max);
-                let sv = beat.iter().filter_map(|s| s.probes[k].1.map(|v| v.1)).fold(0.0, f64::max);
-                format!("{name} {:.2} µm, {:.0} Pa", 1e3 * d, sv)
-            })
-            .collect();
-        println!("  free wall probes, largest displacement and von Mises stress: {}", moved.join("; "));
+        println!("{}", record.probe_report(&geo));
     }
-    let per_outlet: Vec<String> =
-        names.iter().zip(&volumes).map(|(n, v)| format!("{n} {:.2}", v * cfg.every * 1e-3)).collect();
+    let per_outlet: Vec<String> = names.iter().zip(&volumes).map(|(n, v)| format!("{n} {:.2}", v * 1e-3)).collect();
     println!(
         "  over the beat: in {:.2} mL, out {:.2} mL ({}); fluid particles at the end {}; leaked through the wall: {leaked}",
-        v_in * cfg.every * 1e-3,
-        v_out * cfg.every * 1e-3,
+        v_in * 1e-3,
+        v_out * 1e-3,
         per_outlet.join(", "),
-        samples.last().map_or(0, |s| s.fluid)
+        record.samples.last().map_or(0, |s| s.fluid)
     );
-    let inlet = stats.lock().unwrap().inlets[0];
-    {
-        // The inlet's density: copies inherit their original's, so a drift here would grow
-        // over the generations.
-        let p = sim.particles();
-        let nb = p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::NewBorn).map(|i| p.rho()[i] / carotid::RHO);
-        let (lo, hi) = nb.fold((f64::INFINITY, 0.0f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
-        println!("  new-born density at the end: {lo:.3}–{hi:.3} ρ0");
-    }
-    println!(
-        "  births {}, flowed back through the inlet (adults behind the new-borns' start row) {} ({:.3} mL)",
-        inlet.total_count,
-        inlet.backflow_count,
-        inlet.backflow_mass / carotid::RHO * 1e-3
-    );
+    println!("{}", record::inlet_report(&sim, &stats));
+    // The checks: no blood through the wall, flow out of every outlet, blood at the apex.
     let ok = leaked == 0 && volumes.iter().all(|&v| v > 0.0) && !pressure.is_empty();
     let split: Vec<String> =
         volumes.iter().map(|v| if v_out > 0.0 { format!("{:.0}", 100.0 * v / v_out) } else { "n/a".into() }).collect();
+    let peak_p = pressure.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
     let peak = if pressure.is_empty() { "n/a".to_string() } else { format!("{peak_p:.0}") };
-    let figs: Vec<String> = systole_fig
-        .iter()
-        .chain([&fig_p, &fig_q, &fig_probes])
-        .filter(|p| p.exists())
-        .map(|p| p.display().to_string())
-        .collect();
-    println!("  figures {}; CSV {}, {}", figs.join(", "), csv_path.display(), probes_csv.display());
+    let files: Vec<String> = progress.systole_fig.iter().chain(&written).map(|p| p.display().to_string()).collect();
+    println!("  figures and CSV: {}", files.join(", "));
     println!(
         "carotid_bifurcation: particles {}, {} split {}, peak bifurcation pressure {peak} Pa, {leaked} fluid particles left the vessel{}",
         sim.particles().n_alive(),
@@ -511,56 +259,4 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         if ok { "" } else { ": FAILED" }
     );
     Ok(ok)
-}
-
-/// Von Mises stress of a solid particle from its deviatoric stress (the pressure drops out).
-fn von_mises(s: &sphkit::Tensor<3>) -> f64 {
-    (1.5 * s.component_mul(s).sum()).sqrt()
-}
-
-/// Velocity magnitude of the particles within a spacing of the plane y = `y_mid` (the plane of
-/// the idealised vessel's centrelines is y = 0).
-fn mid_plane(
-    args: &Args,
-    sim: &sphkit::Simulation<3, sphkit_kernels::QuinticSpline>,
-    dx: f64,
-    y_mid: f64,
-    beat_time: f64,
-) -> sphkit::Result<PathBuf> {
-    let p = sim.particles();
-    let slab: Vec<usize> = p.alive_indices().filter(|&i| (p.pos()[i][1] - y_mid).abs() < dx).collect();
-    let v_max = slab
-        .iter()
-        .filter(|&&i| p.status()[i].is_fluid_like())
-        .map(|&i| p.vel()[i].norm())
-        .fold(0.0, f64::max)
-        .max(1e-12);
-    let pts: Vec<(f64, f64, RGBColor)> = slab
-        .iter()
-        .map(|&i| {
-            let x = p.pos()[i];
-            let c = if p.status()[i].is_fluid_like() {
-                figures::ramp(2.0 * p.vel()[i].norm() / v_max - 1.0)
-            } else {
-                figures::status_colour(p.status()[i])
-            };
-            (x[0], x[2], c)
-        })
-        .collect();
-    let (xs, zs) = pts.iter().fold(((f64::INFINITY, f64::NEG_INFINITY), (f64::INFINITY, f64::NEG_INFINITY)), |a, q| {
-        ((a.0 .0.min(q.0), a.0 .1.max(q.0)), (a.1 .0.min(q.1), a.1 .1.max(q.1)))
-    });
-    let path = args.out.join("systole_velocity.png");
-    figures::scatter(
-        &path,
-        &format!("blood speed on the mid-plane at t = {beat_time:.2} s"),
-        &figures::Frame::axes("x (mm)", "z (mm)").with_bar("|v| (mm/s)", 0.0, v_max),
-        &pts,
-        (xs.0 - 1.0, xs.1 + 1.0),
-        (zs.0 - 1.0, zs.1 + 1.0),
-        (900, 0),
-        &[],
-        3,
-    )?;
-    Ok(path)
 }

@@ -29,19 +29,18 @@
 //! cargo run --release --example custom_traits [-- --n-across 24 --out out/custom_traits]
 //! ```
 
-use sphkit_cases::figures;
-
 use std::f64::consts::PI;
 
 use clap::Parser;
 use plotters::style::{BLACK, RED};
-use sphkit::geometry::lattice;
 use sphkit::output::Csv;
 use sphkit::{
-    Boundary, Kernel, LifeStatus, LocalFlow, Material, MaterialKind, ParticleInit, Particles, Result, Simulation,
-    SimulationBuilder, SphError, Vector,
+    Boundary, Kernel, LocalFlow, Material, MaterialKind, Particles, Result, Simulation, SimulationBuilder, SphError,
+    Vector,
 };
 use sphkit_boundaries::Periodic;
+use sphkit_cases::couette::{self, H, NU, RHO0, U};
+use sphkit_cases::figures;
 
 /// The Wendland C4 kernel in 2D (Wendland 1995; Dehnen & Aly 2012), support `2h`:
 /// `W = 9/(4π h²) (1 − q/2)⁶ (35q²/12 + 3q + 1)`, `q = r/h`.
@@ -168,26 +167,6 @@ impl Boundary<2> for Lid {
     }
 }
 
-/// Gap between the plates [m], kinematic viscosity [m²/s], density [kg/m³] and lid speed [m/s]
-/// of Morris et al. (1997).
-const H: f64 = 1e-3;
-const NU: f64 = 1e-6;
-const RHO0: f64 = 1000.0;
-const U: f64 = 2.5e-5;
-const LID: u32 = 1;
-
-/// The series solution (`t = ∞`: the steady linear profile).
-fn exact(y: f64, t: f64) -> f64 {
-    let mut u = U * y / H;
-    if t.is_finite() {
-        for n in 1..400 {
-            let k = n as f64 * PI;
-            u += 2.0 * U * (-1f64).powi(n) / k * (k * y / H).sin() * (-k * k * NU * t / (H * H)).exp();
-        }
-    }
-    u
-}
-
 #[derive(Parser, Debug)]
 #[command(about = "Couette start-up with a user kernel (Wendland C4), material and moving-lid boundary")]
 struct Args {
@@ -210,39 +189,14 @@ fn main() {
     sphkit_cases::finish("custom_traits", run(&args));
 }
 
+/// The Couette set-up (`sphkit_cases::couette`) with the user's kernel, material and lid.
 fn build(n: usize, h_factor: f64) -> Result<Simulation<2, WendlandC4>> {
-    let dx = H / n as f64;
-    let h = h_factor * dx;
-    let layers = (2.0 * h_factor).ceil();
-    let lx = 16.0 * dx;
-    let m = RHO0 * dx * dx;
-    let fluid = lattice(Vector::<2>::new(0.0, 0.0), Vector::<2>::new(lx, H), dx)
-        .into_iter()
-        .map(|x| ParticleInit::new(x, m, RHO0, h));
-    let bottom = lattice(Vector::<2>::new(0.0, -layers * dx), Vector::<2>::new(lx, 0.0), dx)
-        .into_iter()
-        .map(|x| ParticleInit::new(x, m, RHO0, h).with_status(LifeStatus::Wall));
-    let lid = lattice(Vector::<2>::new(0.0, H), Vector::<2>::new(lx, H + layers * dx), dx)
-        .into_iter()
-        .map(|x| ParticleInit::new(x, m, RHO0, h).with_status(LifeStatus::Wall).with_group(LID));
-    SimulationBuilder::new(Particles::from_inits(fluid.chain(bottom).chain(lid))?, WendlandC4)
+    let lx = 16.0 * H / n as f64;
+    SimulationBuilder::new(couette::particles(n, h_factor, 2.0)?, WendlandC4)
         .material(LinearFluid { rho0: RHO0, c0: 0.01, mu: RHO0 * NU })
         .boundary(Periodic::along(0, 0.0, lx)?)
-        .boundary(Lid { group: LID, speed: U })
+        .boundary(Lid { group: couette::LID, speed: U })
         .build()
-}
-
-/// Row-averaged fluid velocity: (y, mean u) per row.
-fn profile(sim: &Simulation<2, WendlandC4>, n: usize) -> Vec<(f64, f64)> {
-    let dx = H / n as f64;
-    let p = sim.particles();
-    let (mut sum, mut count) = (vec![0.0; n], vec![0usize; n]);
-    for i in p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult) {
-        let row = ((p.pos()[i][1] / dx).floor().max(0.0) as usize).min(n - 1);
-        sum[row] += p.vel()[i][0];
-        count[row] += 1;
-    }
-    (0..n).map(|r| ((r as f64 + 0.5) * dx, sum[r] / count[r].max(1) as f64)).collect()
 }
 
 fn run(args: &Args) -> Result<bool> {
@@ -267,17 +221,19 @@ fn run(args: &Args) -> Result<bool> {
     let (mut worst, mut curves, mut dots) = (0.0f64, Vec::new(), Vec::new());
     for t in [0.0225, 0.045, 0.1125, 0.225, f64::INFINITY] {
         sim.run_until(if t.is_finite() { t } else { 1.5 })?;
-        let prof = profile(&sim, n);
-        let err = prof.iter().map(|&(y, u)| (u - exact(y, t)).abs()).fold(0.0, f64::max) / U;
+        let prof = couette::profile(&sim, n);
+        let err = prof.iter().map(|&(y, u)| (u - couette::exact(y, t)).abs()).fold(0.0, f64::max) / U;
         worst = worst.max(err);
         let label = if t.is_finite() { format!("t = {t} s") } else { format!("steady (t = {} s)", sim.time()) };
         println!("  {label:<20} max error {:.3} % of U  [{} steps]", 100.0 * err, sim.step_count());
         if let Some(f) = csv.as_mut() {
             for &(y, u) in &prof {
-                f.row(&[t, y, u, exact(y, t)])?;
+                f.row(&[t, y, u, couette::exact(y, t)])?;
             }
         }
-        curves.push((0..=100).map(|k| k as f64 * H / 100.0).map(|y| (exact(y, t) / U, y / H)).collect::<Vec<_>>());
+        curves.push(
+            (0..=100).map(|k| k as f64 * H / 100.0).map(|y| (couette::exact(y, t) / U, y / H)).collect::<Vec<_>>(),
+        );
         dots.extend(prof.iter().map(|&(y, u)| (u / U, y / H)));
     }
     if let Some(f) = csv {

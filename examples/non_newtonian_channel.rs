@@ -18,22 +18,16 @@
 //! cargo run --release --example non_newtonian_channel [-- --model casson --n-across 24 --out out/nn]
 //! ```
 
-use sphkit_cases::figures;
-
 use std::fmt::Display;
 use std::time::Instant;
 
 use clap::Parser;
 use plotters::style::{BLACK, RED};
-use sphkit::geometry::lattice;
 use sphkit::output::Csv;
-use sphkit::{
-    LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SolverParams, SphError, Vector,
-};
-use sphkit_boundaries::Periodic;
-use sphkit_geometry::pipe_rings;
-use sphkit_kernels::QuinticSpline;
-use sphkit_materials::{GeneralisedNewtonian, ShearViscosity, BLOOD_DENSITY};
+use sphkit::{Result, SphError};
+use sphkit_cases::figures;
+use sphkit_cases::shear_thinning::{self, Exact};
+use sphkit_materials::{ShearViscosity, BLOOD_DENSITY};
 
 /// Half width of the channel, radius of the pipe [m].
 const R: f64 = 0.5e-3;
@@ -79,139 +73,18 @@ fn main() {
 }
 
 fn models(name: &str) -> Result<Vec<(&'static str, ShearViscosity)>> {
-    let carreau = ("carreau", ShearViscosity::carreau_cho_kensey_1991());
-    let casson = ("casson", ShearViscosity::casson_hemelb());
-    Ok(match name {
-        "all" => vec![carreau, casson],
-        "carreau" => vec![carreau],
-        "casson" => vec![casson],
-        "cross" => vec![("cross", ShearViscosity::cross_cho_kensey_1991())],
-        "power-law" => vec![("power-law", ShearViscosity::power_law_johnston_2004())],
+    let names: &[&'static str] = match name {
+        "all" => &["carreau", "casson"],
+        "carreau" => &["carreau"],
+        "casson" => &["casson"],
+        "cross" => &["cross"],
+        "power-law" => &["power-law"],
         _ => {
-            return Err(SphError::UnknownName {
-                kind: "viscosity model".into(),
-                name: name.into(),
-                known: "all, carreau, casson, cross, power-law".into(),
-            })
+            let known = "all, carreau, casson, cross, power-law".into();
+            return Err(SphError::UnknownName { kind: "viscosity model".into(), name: name.into(), known });
         }
-    })
-}
-
-/// The exact steady velocity at distance `s` from the wall, for body force `f`: the shear stress
-/// is `ρ F (R − s) k` with `k = 1` in the channel and `1/2` in the pipe.
-struct Exact {
-    /// (s, u) on a fine grid from the wall to the centre.
-    table: Vec<(f64, f64)>,
-}
-
-impl Exact {
-    fn new(law: &ShearViscosity, stress_at_wall: f64) -> Self {
-        // Trapezoidal integral of γ̇(τ(s)) from the wall on 4000 intervals: the shear rate is
-        // smooth (the regularised Casson law included), so the error is far below the SPH one.
-        let n = 4000;
-        let ds = R / n as f64;
-        let rate = |s: f64| law.shear_rate_for_stress(stress_at_wall * (1.0 - s / R));
-        let mut table = vec![(0.0, 0.0)];
-        let (mut u, mut prev) = (0.0, rate(0.0));
-        for k in 1..=n {
-            let s = k as f64 * ds;
-            let g = rate(s);
-            u += 0.5 * (prev + g) * ds;
-            prev = g;
-            table.push((s, u));
-        }
-        Self { table }
-    }
-
-    fn at(&self, s: f64) -> f64 {
-        let s = s.clamp(0.0, R);
-        let ds = self.table[1].0;
-        let k = ((s / ds) as usize).min(self.table.len() - 2);
-        let (s0, u0) = self.table[k];
-        let (s1, u1) = self.table[k + 1];
-        u0 + (u1 - u0) * (s - s0) / (s1 - s0)
-    }
-
-    fn centre(&self) -> f64 {
-        self.table.last().unwrap().1
-    }
-}
-
-/// Distance from the centre plane (2D) or the axis (3D, along x).
-fn from_centre<const D: usize>(x: &Vector<D>) -> f64 {
-    (1..D).map(|k| x[k] * x[k]).sum::<f64>().sqrt()
-}
-
-/// The channel (2D) or pipe (3D) along x, periodic over 12 spacings, with wall layers filling
-/// the kernel's support.
-fn build<const D: usize>(
-    law: ShearViscosity,
-    n_across: usize,
-    f: f64,
-    c0: f64,
-    rings: bool,
-) -> Result<Simulation<D, QuinticSpline>> {
-    let dx = 2.0 * R / n_across as f64;
-    let h = dx;
-    let depth = (sphkit::Kernel::<D>::support(&QuinticSpline) * h / dx).ceil() * dx;
-    let lx = 12.0 * dx;
-    let mass = BLOOD_DENSITY * dx.powi(D as i32);
-    let mut min = Vector::<D>::repeat(-R - depth);
-    let mut max = Vector::<D>::repeat(R + depth);
-    (min[0], max[0]) = (0.0, lx);
-    let mut inits = Vec::new();
-    if D == 3 && rings {
-        // Body-fitted: concentric rings of fluid and wall (`sphkit_geometry::pipe_rings`).
-        let mut axis = Vector::<3>::zeros();
-        axis[0] = 1.0;
-        let pipe = pipe_rings(Vector::<3>::zeros(), axis, R, lx, dx, (depth / dx).round() as usize)?;
-        for (samples, wall) in [(&pipe.fluid, false), (&pipe.wall, true)] {
-            for s in samples {
-                let x = Vector::<D>::from_fn(|k, _| s.pos[k]);
-                let p = ParticleInit::new(x, BLOOD_DENSITY * s.volume, BLOOD_DENSITY, h);
-                inits.push(if wall { p.with_status(LifeStatus::Wall) } else { p });
-            }
-        }
-    } else {
-        for x in lattice(min, max, dx) {
-            let r = from_centre(&x);
-            if r < R {
-                inits.push(ParticleInit::new(x, mass, BLOOD_DENSITY, h));
-            } else if r < R + depth {
-                inits.push(ParticleInit::new(x, mass, BLOOD_DENSITY, h).with_status(LifeStatus::Wall));
-            }
-        }
-    }
-    let mut g = Vector::<D>::zeros();
-    g[0] = f;
-    SimulationBuilder::new(Particles::from_inits(inits)?, QuinticSpline)
-        .material(GeneralisedNewtonian::blood(c0, law)?)
-        .boundary(Periodic::along(0, 0.0, lx)?)
-        .params(SolverParams { body_force: g, ..Default::default() })
-        .build()
-}
-
-/// SPH profile over bins one spacing wide of the distance from the wall: (mean distance, mean
-/// u, mean exact u of the bin's particles, mean μ).
-fn profile<const D: usize>(sim: &Simulation<D, QuinticSpline>, dx: f64, exact: &Exact) -> Vec<(f64, f64, f64, f64)> {
-    let bins = (R / dx).round() as usize;
-    let p = sim.particles();
-    let mut sum = vec![(0.0, 0.0, 0.0, 0.0, 0usize); bins];
-    for i in p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult) {
-        let s = (R - from_centre(&p.pos()[i])).max(0.0);
-        let b = ((s / dx) as usize).min(bins - 1);
-        sum[b].0 += s;
-        sum[b].1 += p.vel()[i][0];
-        sum[b].2 += exact.at(s);
-        sum[b].3 += sim.viscosities()[i];
-        sum[b].4 += 1;
-    }
-    sum.iter()
-        .map(|&(s, u, e, mu, c)| {
-            let c = c.max(1) as f64;
-            (s / c, u / c, e / c, mu / c)
-        })
-        .collect()
+    };
+    names.iter().map(|&n| Ok((n, ShearViscosity::blood_fit(n)?))).collect()
 }
 
 /// Runs one law in one shape; returns the largest profile error over the exact centreline
@@ -229,10 +102,10 @@ fn case<const D: usize>(
     // The body force that makes the wall shear rate 100 1/s: τ_w = ρ F R (channel), ρ F R/2 (pipe).
     let tau_w = law.stress(WALL_SHEAR_RATE);
     let f = tau_w / (BLOOD_DENSITY * R * if D == 2 { 1.0 } else { 0.5 });
-    let exact = Exact::new(&law, tau_w);
+    let exact = Exact::new(&law, R, tau_w);
     let u_c = exact.centre();
     let dx = 2.0 * R / n_across as f64;
-    let mut sim = build::<D>(law, n_across, f, 20.0 * u_c, rings)?;
+    let mut sim = shear_thinning::build::<D>(R, law, n_across, f, 20.0 * u_c, rings)?;
     println!(
         "{name} {shape}: {} m across, {n_across} particles, F = {f:.4} m/s², exact centreline {u_c:.5e} m/s, μ {:.4e} Pa·s at the wall, {:.4e} Pa·s at the centre",
         2.0 * R,
@@ -243,7 +116,7 @@ fn case<const D: usize>(
     let mut before = 0.0;
     for k in 1..=5 {
         sim.run_until(t_end * k as f64 / 5.0)?;
-        let prof = profile(&sim, dx, &exact);
+        let prof = shear_thinning::profile(&sim, R, dx, &exact);
         let centre = prof.last().unwrap().1;
         println!(
             "  t = {:.3} s  centreline {:.5e} m/s ({:+.3} % of exact; {:+.2e} since the last line)  [{} steps, {:.1} s]",
@@ -256,9 +129,9 @@ fn case<const D: usize>(
         );
         before = centre;
     }
-    let prof = profile(&sim, dx, &exact);
+    let prof = shear_thinning::profile(&sim, R, dx, &exact);
     let err = prof.iter().map(|&(_, u, e, _)| (u - e).abs()).fold(0.0, f64::max) / u_c;
-    let left = sim.fluid_outside(|x| from_centre(x) < R + 0.5 * dx);
+    let left = sim.fluid_outside(|x| shear_thinning::from_centre(x) < R + 0.5 * dx);
     println!(
         "  {name} {shape}: max profile error {:.3} % of the exact centreline velocity, {left} fluid particles left",
         100.0 * err

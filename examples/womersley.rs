@@ -13,7 +13,6 @@
 //! cargo run --release --example womersley [-- --alpha 4.7 --n-across 20 | --pipe]
 //! ```
 
-
 use sphkit_cases::figures;
 use sphkit_cases::womersley;
 

@@ -224,3 +224,40 @@ fn surface_with_a_missing_face_is_refused_naming_an_open_edge() {
     let (caps, wall) = tris.split_at(4);
     TriMesh::new(vec![("caps".into(), caps.to_vec()), ("wall".into(), wall.to_vec())]).unwrap();
 }
+
+#[test]
+fn case_options_of_the_other_mode_are_refused_naming_the_option() {
+    use sphkit_cases::{carotid, step};
+    fn param<T>(r: Result<T>) -> String {
+        match r {
+            Err(SphError::InvalidParameter { name, .. }) => name,
+            Err(other) => panic!("expected a parameter error, got {other}"),
+            Ok(_) => panic!("expected a parameter error, the set-up was accepted"),
+        }
+    }
+    // The step: the inlet lead and the per-pair wall belong to the laminar mode, the elastic
+    // wall to the paper's case.
+    let mut paper = step::Config::paper();
+    paper.inlet_lead = 2.0;
+    assert_eq!(param(step::build(&paper)), "inlet_lead");
+    let mut paper = step::Config::paper();
+    paper.wall_viscosity = sphkit::WallViscosity::PerPair;
+    assert_eq!(param(step::build(&paper)), "per_pair_wall");
+    let mut laminar = step::Config::new(100.0);
+    laminar.elastic = Some(step::ElasticWall::paper_steel());
+    assert_eq!(param(step::build(&laminar)), "elastic_wall");
+    // The carotid: no wall layer, and a damping without the elastic wall it would damp.
+    let mut cfg = carotid::Config::new();
+    cfg.wall_layers = 0;
+    assert_eq!(param(carotid::build(&cfg)), "wall-layers");
+    let mut cfg = carotid::Config::new();
+    cfg.wall_damping = 0.1;
+    assert_eq!(param(carotid::build(&cfg)), "wall-damping");
+}
+
+#[test]
+fn an_unknown_blood_fit_is_refused_with_the_known_names() {
+    let e = sphkit_materials::ShearViscosity::blood_fit("maxwell").unwrap_err();
+    assert!(matches!(&e, SphError::UnknownName { name, .. } if name == "maxwell"), "{e}");
+    assert!(e.to_string().contains("casson"), "{e}");
+}

@@ -14,9 +14,11 @@
 //! | [`poiseuille`] | start-up of plane Poiseuille flow | Morris, Fox & Zhu 1997 |
 //! | [`taylor_green`] | 2D Taylor–Green vortex, periodic box | analytic decay |
 //! | [`channel`] | 2D channel with each boundary strategy, any angle | Poiseuille profile |
+//! | [`couette`] | start-up of plane Couette flow, any kernel and material | Morris, Fox & Zhu 1997 |
 //! | [`pipe`] | 3D pipe, lifecycle inlet and outlet on discs | Hagen–Poiseuille profile |
 //! | [`bifurcation`] | 2D Y-bifurcation filled from empty | mass balance, flow split |
 //! | [`womersley`] | pulsatile channel and pipe | Womersley 1955 |
+//! | [`shear_thinning`] | shear-thinning blood in a periodic channel and pipe | exact steady profile |
 //! | [`plate`] | oscillating cantilever plate | Gray, Monaghan & Swift 2001 |
 //! | [`elastic_channel`] | channel between elastic walls | thin-layer compression |
 //! | [`step`] | backward-facing step, laminar and the paper's Re = 5000 | Erturk 2008 |
@@ -29,11 +31,13 @@
 pub mod bifurcation;
 pub mod carotid;
 pub mod channel;
+pub mod couette;
 pub mod elastic_channel;
 pub mod figures;
 pub mod pipe;
 pub mod plate;
 pub mod poiseuille;
+pub mod shear_thinning;
 pub mod step;
 pub mod taylor_green;
 pub mod womersley;

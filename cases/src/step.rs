@@ -10,9 +10,15 @@
 
 use sphkit::{
     GridAverage, LifeStatus, NearWallAverage, ParticleInit, Particles, Result, Resume, Simulation, SimulationBuilder,
-    SolverParams, Vector,
+    SolverParams, SphError, Vector,
 };
+use std::path::{Path, PathBuf};
+
+use plotters::style::RGBColor;
+use sphkit::output::Csv;
 use sphkit_boundaries::profiles::{self, VelocityFn};
+
+use crate::figures;
 use sphkit_boundaries::{Inlet, Lifecycle, Outlet};
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::{JaumannElastic, NewtonianFluid};
@@ -287,6 +293,49 @@ impl Config {
     }
 }
 
+impl Config {
+    /// Refuses options that belong to the other mode: the elastic wall to the paper's case,
+    /// the per-pair wall no-slip and the inlet lead to the laminar one; and a smoothing length
+    /// ratio that is not positive or an inlet lead that is negative.
+    pub fn validate(&self) -> Result<()> {
+        sphkit::error::check_positive("h_ratio", self.h_ratio)?;
+        sphkit::error::check_non_negative("inlet_lead", self.inlet_lead)?;
+        if self.is_paper() && self.wall_viscosity == sphkit::WallViscosity::PerPair {
+            return Err(SphError::param(
+                "per_pair_wall",
+                1.0,
+                "the per-pair wall no-slip is offered in the laminar mode",
+            ));
+        }
+        if self.is_paper() && self.inlet_lead != 0.0 {
+            return Err(SphError::param("inlet_lead", self.inlet_lead, "the inlet lead belongs to the laminar mode"));
+        }
+        if !self.is_paper() && self.elastic.is_some() {
+            return Err(SphError::param("elastic_wall", 1.0, "the elastic wall belongs to the paper's Re 5000 case"));
+        }
+        Ok(())
+    }
+
+    /// The walls and the density scheme in words, for a run's first line.
+    pub fn describe(&self) -> String {
+        let walls = match (self.elastic, self.wall_viscosity) {
+            (Some(_), _) => "elastic steel wall",
+            (None, sphkit::WallViscosity::PerPair) => "rigid walls (per-pair no-slip)",
+            (None, sphkit::WallViscosity::Extrapolated) => "rigid walls",
+        };
+        let scheme = if self.summation && self.summation_relaxation > 0.0 {
+            format!("summation density in the interior relaxed over {} h/U, shifting, δ-SPH", self.summation_relaxation)
+        } else if self.summation {
+            "summation density in the interior, shifting, δ-SPH".to_string()
+        } else if self.regularise {
+            "continuity density, shifting, δ-SPH".to_string()
+        } else {
+            "continuity density".to_string()
+        };
+        format!("{walls}, {scheme}")
+    }
+}
+
 /// Group of the free (inner) layer of an elastic wall: probes of the wall's motion.
 pub const FREE_WALL: u32 = 2;
 /// Group of the fixed layers of an elastic wall.
@@ -298,6 +347,7 @@ pub const FIXED_WALL: u32 = 3;
 /// inlet profile over the inlet channel, the developed parabola of the downstream channel after
 /// the step.
 pub fn build(cfg: &Config) -> Result<Simulation<2, QuinticSpline>> {
+    cfg.validate()?;
     let dx = cfg.dx();
     let h = cfg.h_ratio * dx;
     let rho0 = 1.0;
@@ -484,4 +534,138 @@ pub fn run_resumable<U: serde::Serialize + serde::de::DeserializeOwned>(
         on_sample(sim, user)
     })?;
     Ok(state)
+}
+
+/// Writes the step's figures and CSV to `out` and returns their paths: the time-averaged
+/// near-wall velocity with the reattachment `xr` and the reference (`wall_velocity.png`,
+/// `.csv`), the velocity along the flow (paper Fig. 10, `velocity_u.png`), the pressure relative
+/// to the outlet (Fig. 14, `pressure.png`), the time-averaged velocity vectors (Fig. 12,
+/// `velocity_vectors.png`) and the pressure at the step edge over time (Fig. 15,
+/// `step_edge_pressure.png`, `.csv`, in the paper's units too for its case).
+pub fn write_outputs(
+    out: &Path,
+    cfg: &Config,
+    sim: &Simulation<2, QuinticSpline>,
+    rec: &Records,
+    xr: Option<f64>,
+) -> Result<Vec<PathBuf>> {
+    let g = cfg.geometry;
+    let (xs, ys) = ((-cfg.upstream() - 0.5, g.length + 0.5), (-0.4, g.top + 0.4));
+    let profile = rec.wall.profile();
+    let mut csv = Csv::create(out.join("wall_velocity.csv"), &["x_over_h", "mean_u_over_U"])?;
+    for (x, u) in &profile {
+        csv.row(&[x, u])?;
+    }
+    let csv_path = csv.finish()?;
+    let fig_wall = out.join("wall_velocity.png");
+    let mut curves = vec![("u = 0", vec![(0.0, 0.0), (g.length, 0.0)], RGBColor(0, 0, 0))];
+    let reference = if cfg.is_paper() { Some(6.0) } else { erturk(cfg.re) };
+    if let Some(x) = reference {
+        let label = if cfg.is_paper() { "experiment Xr" } else { "Erturk x_r" };
+        curves.push((label, vec![(x, -0.1), (x, 0.1)], RGBColor(40, 40, 200)));
+    }
+    if let Some(x) = xr {
+        curves.push(("SPH x_r", vec![(x, -0.1), (x, 0.1)], RGBColor(200, 40, 40)));
+    }
+    figures::lines(
+        &fig_wall,
+        "near-wall velocity behind the step (time average)",
+        "x / h",
+        "u / U",
+        &curves,
+        &[("SPH, first particle row", profile, RGBColor(200, 40, 40))],
+    )?;
+
+    let p = sim.particles();
+    let walls: Vec<(f64, f64, RGBColor)> = p
+        .alive_indices()
+        .filter(|&i| !p.status()[i].is_fluid_like() || p.material()[i] != 0)
+        .map(|i| (p.pos()[i][0], p.pos()[i][1], figures::status_colour(p.status()[i])))
+        .collect();
+    let field = |value: &dyn Fn(usize) -> f64| -> Vec<(f64, f64, RGBColor)> {
+        let mut pts = walls.clone();
+        pts.extend(
+            p.alive_indices()
+                .filter(|&i| p.status()[i].is_fluid_like() && p.material()[i] == 0)
+                .map(|i| (p.pos()[i][0], p.pos()[i][1], figures::ramp(value(i)))),
+        );
+        pts
+    };
+    // Paper Fig. 10: velocity along the flow.
+    let u_scale = 1.5 * cfg.u_max();
+    let fig_u = out.join("velocity_u.png");
+    figures::scatter(
+        &fig_u,
+        &format!("velocity along the channel at t = {:.0} H/U", sim.time()),
+        &figures::Frame::axes("x / H", "y / H").with_bar("u / U", -u_scale, u_scale),
+        &field(&|i| p.vel()[i][0] / u_scale),
+        xs,
+        ys,
+        (1600, 0),
+        &[],
+        2,
+    )?;
+    // Paper Fig. 14: pressure relative to the outlet (where it is the background pressure).
+    let p_out = cfg.background;
+    let p_scale = p
+        .alive_indices()
+        .filter(|&i| p.status()[i] == LifeStatus::Adult && p.material()[i] == 0)
+        .map(|i| (p.p()[i] - p_out).abs())
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    let fig_p = out.join("pressure.png");
+    figures::scatter(
+        &fig_p,
+        &format!("pressure relative to the outlet at t = {:.0} H/U", sim.time()),
+        &figures::Frame::axes("x / H", "y / H").with_bar("(p − p_out) / ρU²", -p_scale, p_scale),
+        &field(&|i| (p.p()[i] - p_out) / p_scale),
+        xs,
+        ys,
+        (1600, 0),
+        &[],
+        2,
+    )?;
+    // Paper Fig. 12: the eddy, as time-averaged velocity vectors.
+    let cells = rec.field.cells();
+    let v_max = cells.iter().map(|c| c.1.norm()).fold(0.0, f64::max).max(1e-12);
+    // Length ∝ √|v|, so that the slow eddy behind the step shows beside the fast jet.
+    let arrows: Vec<_> = cells
+        .iter()
+        .filter(|(_, v)| v.norm() > 0.0)
+        .map(|(c, v)| {
+            let len = 0.9 * rec.field.cell() * (v.norm() / v_max).sqrt();
+            ((c[0], c[1]), (v[0] / v.norm() * len, v[1] / v.norm() * len))
+        })
+        .collect();
+    let fig_v = out.join("velocity_vectors.png");
+    figures::arrows(
+        &fig_v,
+        &format!(
+            "time-averaged velocity, t = {}–{} H/U (length ∝ √|v|, longest {v_max:.2} U)",
+            cfg.t_average, cfg.t_end
+        ),
+        &figures::Frame::axes("x / H", "y / H"),
+        &arrows,
+        &walls,
+        xs,
+        ys,
+        1600,
+    )?;
+    // Paper Fig. 15: pressure at the step edge over time.
+    let (t_unit, p_unit) = if cfg.is_paper() { (PAPER_H_MM / PAPER_U_MM_S, PAPER_RHO_U2) } else { (1.0, 1.0) };
+    let mut csv = Csv::create(out.join("step_edge_pressure.csv"), &["t_over_H_per_U", "p_over_rho_U2", "t_s", "p_Pa"])?;
+    for &(t, pr) in &rec.edge_pressure {
+        csv.row(&[t, pr, t * t_unit, pr * p_unit])?;
+    }
+    let edge_csv = csv.finish()?;
+    let fig_edge = out.join("step_edge_pressure.png");
+    figures::lines(
+        &fig_edge,
+        "pressure at the step edge (relative to the outlet)",
+        "t [H/U]",
+        "p / (ρU²)",
+        &[("SPH", rec.edge_pressure.clone(), RGBColor(200, 40, 40))],
+        &[],
+    )?;
+    Ok(vec![fig_u, fig_v, fig_p, fig_edge, fig_wall, csv_path, edge_csv])
 }

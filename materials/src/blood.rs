@@ -96,6 +96,29 @@ impl ShearViscosity {
         ShearViscosity::PowerLaw { k: 0.035, n: 0.6, mu_min: 0.00345, mu_max: 0.056 }
     }
 
+    /// The names [`ShearViscosity::blood_fit`] knows, in the order an error lists them.
+    pub const BLOOD_FITS: &'static str = "carreau (or carreau-yasuda), cross, casson, power-law";
+
+    /// A published blood fit by name, as a command line or a configuration file gives it:
+    /// `carreau` (or `carreau-yasuda`) and `cross` are Cho & Kensey's (1991), `casson` HemeLB's
+    /// constants, `power-law` Johnston et al.'s (2004). Any other name is refused with the
+    /// list of known ones.
+    pub fn blood_fit(name: &str) -> Result<Self> {
+        Ok(match name {
+            "carreau" | "carreau-yasuda" => Self::carreau_cho_kensey_1991(),
+            "cross" => Self::cross_cho_kensey_1991(),
+            "casson" => Self::casson_hemelb(),
+            "power-law" => Self::power_law_johnston_2004(),
+            other => {
+                return Err(SphError::UnknownName {
+                    kind: "blood viscosity fit".into(),
+                    name: other.into(),
+                    known: Self::BLOOD_FITS.into(),
+                })
+            }
+        })
+    }
+
     /// The viscosity at shear rate `gamma` (≥ 0), Pa·s.
     pub fn mu(&self, gamma: f64) -> f64 {
         let gamma = gamma.max(0.0);
@@ -305,6 +328,22 @@ mod tests {
             ShearViscosity::casson_hemelb(),
             ShearViscosity::power_law_johnston_2004(),
         ]
+    }
+
+    #[test]
+    fn blood_fits_are_found_by_name_and_an_unknown_name_is_refused() {
+        assert_eq!(ShearViscosity::blood_fit("carreau").unwrap(), ShearViscosity::carreau_cho_kensey_1991());
+        assert_eq!(ShearViscosity::blood_fit("carreau-yasuda").unwrap(), ShearViscosity::carreau_cho_kensey_1991());
+        assert_eq!(ShearViscosity::blood_fit("cross").unwrap(), ShearViscosity::cross_cho_kensey_1991());
+        assert_eq!(ShearViscosity::blood_fit("casson").unwrap(), ShearViscosity::casson_hemelb());
+        assert_eq!(ShearViscosity::blood_fit("power-law").unwrap(), ShearViscosity::power_law_johnston_2004());
+        match ShearViscosity::blood_fit("bingham") {
+            Err(SphError::UnknownName { name, known, .. }) => {
+                assert_eq!(name, "bingham");
+                assert!(known.contains("casson"), "{known}");
+            }
+            other => panic!("expected an unknown-name error, got {other:?}"),
+        }
     }
 
     #[test]

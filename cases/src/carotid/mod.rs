@@ -7,6 +7,8 @@
 //! dummy-particle layers (the kernel's support), mothers behind the CCA inlet, new-borns on its
 //! first layer with a Womersley profile, killers on both outlet discs. Starts empty.
 
+pub mod record;
+
 use sphkit::geometry::lattice;
 use sphkit::{LifeStatus, ParticleInit, Particles, Result, Simulation, SimulationBuilder, SphError, Vector};
 use sphkit_boundaries::profiles::{VelocityFn, Womersley, WomersleyGeometry};
@@ -373,6 +375,25 @@ impl Config {
     }
 }
 
+impl Config {
+    /// Refuses a set-up that cannot run: a spacing that is not positive and finite, no wall
+    /// layer, a filling time or output interval that is not positive, or a wall damping
+    /// without the elastic wall it would damp.
+    pub fn validate(&self) -> Result<()> {
+        sphkit::error::check_positive("dx", self.dx)?;
+        sphkit::error::check_positive("every", self.every)?;
+        sphkit::error::check_non_negative("t_fill", self.t_fill)?;
+        if self.wall_layers == 0 {
+            return Err(SphError::param("wall-layers", 0.0, "the vessel needs at least one layer of wall particles"));
+        }
+        if self.wall_damping != 0.0 && !self.elastic_wall {
+            let why = "needs --elastic-wall (a rigid wall has nothing to damp)";
+            return Err(SphError::param("wall-damping", self.wall_damping, why));
+        }
+        sphkit::error::check_non_negative("wall-damping", self.wall_damping)
+    }
+}
+
 impl Default for Config {
     fn default() -> Self {
         Self::new()
@@ -472,6 +493,7 @@ pub fn build_in(
     cfg: &Config,
     g: Geometry,
 ) -> Result<(Simulation<3, QuinticSpline>, Arc<Mutex<LifecycleStats>>, Geometry)> {
+    cfg.validate()?;
     let dx = cfg.dx;
     sphkit::error::check_positive("dx", dx)?;
     let (h, m) = (dx, RHO * dx.powi(3));

@@ -1,0 +1,354 @@
+//! What the carotid run records at each output and what it writes at the end: the flow rate
+//! through the inlet and each outlet (from the lifecycle's mass counters), the pressure at the
+//! bifurcation apex (paper Fig. 25), the blood pressure beside each wall probe and, with an
+//! elastic wall, the free probe particles' displacement and von Mises stress; the CSV files and
+//! figures of the beat, and the mid-plane velocity at systole (paper Fig. 20).
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use plotters::style::RGBColor;
+use serde::{Deserialize, Serialize};
+use sphkit::output::Csv;
+use sphkit::{LifeStatus, Result, Simulation, Tensor, Vector};
+use sphkit_boundaries::profiles::Womersley;
+use sphkit_boundaries::LifecycleStats;
+use sphkit_kernels::QuinticSpline;
+
+use super::{Config, Geometry, PROBE_GROUP, RHO};
+use crate::figures;
+
+/// One wall probe at one output: blood pressure beside it, and (elastic wall) the free probe
+/// particle's displacement (mm) and von Mises stress (Pa).
+pub type ProbeSample = (Option<f64>, Option<(f64, f64)>);
+
+/// One output: flow rates in mm³/s over the interval that ends at `t`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Net flow in through the CCA inlet (births less backflow).
+    pub q_in: f64,
+    /// Flow out through each outlet.
+    pub q_out: Vec<f64>,
+    /// Pressure a spacing upstream of the apex, Pa (`None` while no blood is there).
+    pub p_apex: Option<f64>,
+    /// Blood particles in the vessel.
+    pub fluid: usize,
+    /// Per wall probe.
+    pub probes: Vec<ProbeSample>,
+}
+
+/// The run's record, kept in its checkpoints so that a restarted run writes the whole beat.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Record {
+    dx: f64,
+    every: f64,
+    t_fill: f64,
+    apex_probe: Vector<3>,
+    probe_points: Vec<Vector<3>>,
+    probe_ids: Vec<Option<u64>>,
+    last_in: f64,
+    last_out: Vec<f64>,
+    /// Every output so far.
+    pub samples: Vec<Sample>,
+    /// The most blood particles found more than a spacing outside the wall at any output.
+    pub leaked: usize,
+}
+
+impl Record {
+    /// An empty record for a run built by [`super::build_in`] from `geo` and `cfg`.
+    pub fn new(sim: &Simulation<3, QuinticSpline>, geo: &Geometry, cfg: &Config) -> Self {
+        // Blood pressure a spacing inside the lumen from each wall probe, along −∇(signed
+        // distance), and a spacing upstream of the flow divider's apex.
+        let probe_points = geo
+            .wall_probes
+            .iter()
+            .map(|(name, x)| {
+                let inward = if name == "apex" { geo.apex_inward } else { -geo.normal(x, 0.05 * cfg.dx) };
+                x + inward * cfg.dx
+            })
+            .collect();
+        // By id: the store is re-sorted by cell as the run goes, so slots change hands.
+        let p = sim.particles();
+        let probe_ids = (0..geo.wall_probes.len())
+            .map(|k| {
+                p.alive_indices()
+                    .find(|&i| p.group()[i] == PROBE_GROUP + k as u32 && p.material()[i] == 1)
+                    .map(|i| p.id()[i])
+            })
+            .collect();
+        Self {
+            dx: cfg.dx,
+            every: cfg.every,
+            t_fill: cfg.t_fill,
+            apex_probe: geo.apex + geo.apex_inward * cfg.dx,
+            probe_points,
+            probe_ids,
+            last_in: 0.0,
+            last_out: vec![0.0; geo.outlet_names.len()],
+            samples: Vec::new(),
+            leaked: 0,
+        }
+    }
+
+    /// Records the output at time `t`, which the simulation has just reached.
+    pub fn sample(
+        &mut self,
+        t: f64,
+        sim: &Simulation<3, QuinticSpline>,
+        stats: &Arc<Mutex<LifecycleStats>>,
+        geo: &Geometry,
+    ) {
+        let (m_in, m_out) = {
+            let s = stats.lock().unwrap();
+            (s.inlets[0].net_mass(), s.outlets.iter().map(|o| o.total_mass).collect::<Vec<_>>())
+        };
+        let to_q = |dm: f64| dm / RHO / self.every;
+        let p = sim.particles();
+        // Blood only: the wall material's particles (`--elastic-wall`) are adults too.
+        let blood = |i: usize| p.material()[i] == 0;
+        let fluid = p.alive_indices().filter(|&i| p.status()[i].is_fluid_like() && blood(i)).count();
+        let outside = p
+            .alive_indices()
+            .filter(|&i| p.status()[i] == LifeStatus::Adult && blood(i) && geo.signed_distance(&p.pos()[i]) > self.dx)
+            .count();
+        self.leaked = self.leaked.max(outside);
+        let probes = self
+            .probe_points
+            .iter()
+            .zip(&self.probe_ids)
+            .map(|(x, id)| {
+                let solid = id
+                    .and_then(|id| p.slot_of_id(id))
+                    .map(|i| ((p.pos()[i] - p.init_pos()[i]).norm(), von_mises(&p.stress()[i])));
+                (sim.probe_pressure(x), solid)
+            })
+            .collect();
+        self.samples.push(Sample {
+            t,
+            q_in: to_q(m_in - self.last_in),
+            q_out: m_out.iter().zip(&self.last_out).map(|(a, b)| to_q(a - b)).collect(),
+            p_apex: sim.probe_pressure(&self.apex_probe),
+            fluid,
+            probes,
+        });
+        (self.last_in, self.last_out) = (m_in, m_out);
+    }
+
+    /// The outputs of the recorded beat (after the filling time).
+    pub fn beat(&self) -> Vec<&Sample> {
+        self.samples.iter().filter(|s| s.t > self.t_fill + 1e-9).collect()
+    }
+
+    /// Volume through the inlet and through each outlet over the recorded beat, mm³.
+    pub fn beat_volumes(&self) -> (f64, Vec<f64>) {
+        let beat = self.beat();
+        let n = self.last_out.len();
+        let v_in = beat.iter().map(|s| s.q_in).sum::<f64>() * self.every;
+        (v_in, (0..n).map(|k| beat.iter().map(|s| s.q_out[k]).sum::<f64>() * self.every).collect())
+    }
+
+    /// Pressure at the apex over the recorded beat: (time in the beat, p).
+    pub fn apex_pressure(&self) -> Vec<(f64, f64)> {
+        self.beat().iter().filter_map(|s| s.p_apex.map(|p| (s.t - self.t_fill, p))).collect()
+    }
+
+    /// Largest displacement and von Mises stress of each free wall probe over the beat, as a
+    /// line to print.
+    pub fn probe_report(&self, geo: &Geometry) -> String {
+        let beat = self.beat();
+        let moved: Vec<String> = (geo.wall_probes.iter().enumerate())
+            .map(|(k, (name, _))| {
+                let d = beat.iter().filter_map(|s| s.probes[k].1.map(|v| v.0)).fold(0.0, f64::max);
+                let sv = beat.iter().filter_map(|s| s.probes[k].1.map(|v| v.1)).fold(0.0, f64::max);
+                format!("{name} {:.2} µm, {:.0} Pa", 1e3 * d, sv)
+            })
+            .collect();
+        format!("  free wall probes, largest displacement and von Mises stress: {}", moved.join("; "))
+    }
+
+    /// Writes `carotid.csv` (flows and apex pressure), `wall_probes.csv`, and the figures of the
+    /// beat (apex pressure, outlet flows against the prescribed inflow, probe pressures) to
+    /// `out`; returns the paths written. A figure with nothing to draw (no blood reached the
+    /// place in the recorded time) is left out and any stale copy removed.
+    pub fn write(&self, out: &Path, geo: &Geometry, womersley: &Womersley, elastic: bool) -> Result<Vec<PathBuf>> {
+        let names = &geo.outlet_names;
+        let mut written = Vec::new();
+        let mut head = vec!["t_s".to_string(), "beat_time_s".into(), "q_cca_mm3_s".into()];
+        head.extend(names.iter().map(|n| format!("q_{}_mm3_s", n.to_lowercase())));
+        head.extend(["p_bifurcation_Pa".into(), "fluid_particles".into()]);
+        let show = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+        let mut csv = Csv::create(out.join("carotid.csv"), &head.iter().map(String::as_str).collect::<Vec<_>>())?;
+        for s in &self.samples {
+            let mut row = vec![s.t.to_string(), (s.t - self.t_fill).to_string(), s.q_in.to_string()];
+            row.extend(s.q_out.iter().map(|q| q.to_string()));
+            row.extend([show(s.p_apex), s.fluid.to_string()]);
+            csv.row(&row)?;
+        }
+        written.push(csv.finish()?);
+        let mut head = vec!["t_s".to_string(), "beat_time_s".into()];
+        for (name, _) in &geo.wall_probes {
+            head.push(format!("p_blood_{name}_Pa"));
+            if elastic {
+                head.push(format!("displacement_{name}_mm"));
+                head.push(format!("von_mises_{name}_Pa"));
+            }
+        }
+        let mut csv = Csv::create(out.join("wall_probes.csv"), &head.iter().map(String::as_str).collect::<Vec<_>>())?;
+        for s in &self.samples {
+            let mut row = vec![s.t.to_string(), (s.t - self.t_fill).to_string()];
+            for (pb, solid) in &s.probes {
+                row.push(show(*pb));
+                if elastic {
+                    row.push(show(solid.map(|v| v.0)));
+                    row.push(show(solid.map(|v| v.1)));
+                }
+            }
+            csv.row(&row)?;
+        }
+        written.push(csv.finish()?);
+
+        let pressure = self.apex_pressure();
+        let fig_p = out.join("bifurcation_pressure.png");
+        if pressure.is_empty() {
+            println!("  no blood at the apex during the recorded beat: no pressure figure");
+            let _ = std::fs::remove_file(&fig_p);
+        } else {
+            figures::lines(
+                &fig_p,
+                "pressure at the bifurcation apex (relative to the outlets)",
+                "time in the beat [s]",
+                "p [Pa]",
+                &[("SPH", pressure, RGBColor(200, 40, 40))],
+                &[],
+            )?;
+            written.push(fig_p);
+        }
+        let beat = self.beat();
+        let series_of = |f: &dyn Fn(&Sample) -> f64| -> Vec<(f64, f64)> {
+            beat.iter().map(|s| (s.t - self.t_fill, f(s) * 1e-3)).collect()
+        };
+        let inflow: Vec<(f64, f64)> =
+            (0..=80).map(|k| k as f64 * 0.01).map(|t| (t, womersley.flow_rate(t + self.t_fill) * 1e-3)).collect();
+        let fig_q = out.join("outlet_flow.png");
+        figures::lines(
+            &fig_q,
+            "flow rate over the beat",
+            "time in the beat [s]",
+            "Q [mL/s]",
+            &[("prescribed CCA inflow", inflow, RGBColor(0, 0, 0))],
+            &std::iter::once(("CCA births", series_of(&|s| s.q_in), RGBColor(120, 120, 120)))
+                .chain(
+                    names
+                        .iter()
+                        .enumerate()
+                        .map(|(k, n)| (n.as_str(), series_of(&|s| s.q_out[k]), COLOURS[k % COLOURS.len()])),
+                )
+                .collect::<Vec<_>>(),
+        )?;
+        written.push(fig_q);
+        let probe_series: Vec<figures::Series> = geo
+            .wall_probes
+            .iter()
+            .enumerate()
+            .map(|(k, (name, _))| {
+                let pts = beat.iter().filter_map(|s| s.probes[k].0.map(|p| (s.t - self.t_fill, p))).collect();
+                (name.as_str(), pts, COLOURS[k % COLOURS.len()])
+            })
+            .collect();
+        let fig_probes = out.join("wall_probes.png");
+        if probe_series.iter().all(|s| s.1.is_empty()) {
+            println!("  no blood beside the wall probes during the recorded beat: no probe figure");
+            let _ = std::fs::remove_file(&fig_probes);
+        } else {
+            figures::lines(
+                &fig_probes,
+                "blood pressure beside the wall probes (relative to the outlets)",
+                "time in the beat [s]",
+                "p [Pa]",
+                &probe_series,
+                &[],
+            )?;
+            written.push(fig_probes);
+        }
+        Ok(written)
+    }
+}
+
+/// Line colours of the outlets and probes, in order.
+const COLOURS: [RGBColor; 5] = [
+    RGBColor(200, 40, 40),
+    RGBColor(40, 80, 220),
+    RGBColor(40, 160, 60),
+    RGBColor(160, 60, 160),
+    RGBColor(200, 140, 20),
+];
+
+/// The inlet's state at the end of the run, as lines to print: the new-borns' density range
+/// (copies inherit their original's, so a drift would grow over the generations), the births and
+/// the backflow through the inlet.
+pub fn inlet_report(sim: &Simulation<3, QuinticSpline>, stats: &Arc<Mutex<LifecycleStats>>) -> String {
+    let inlet = stats.lock().unwrap().inlets[0];
+    let p = sim.particles();
+    let nb = p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::NewBorn).map(|i| p.rho()[i] / RHO);
+    let (lo, hi) = nb.fold((f64::INFINITY, 0.0f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
+    format!(
+        "  new-born density at the end: {lo:.3}–{hi:.3} ρ0\n  births {}, flowed back through the inlet (adults behind the new-borns' start row) {} ({:.3} mL)",
+        inlet.total_count,
+        inlet.backflow_count,
+        inlet.backflow_mass / RHO * 1e-3
+    )
+}
+
+/// Von Mises stress of a solid particle from its deviatoric stress (the pressure drops out).
+pub fn von_mises(s: &Tensor<3>) -> f64 {
+    (1.5 * s.component_mul(s).sum()).sqrt()
+}
+
+/// Draws the speed of the particles within a spacing of the plane y = `y_mid` (the plane of the
+/// idealised vessel's centrelines is y = 0) to `out/systole_velocity.png` (paper Fig. 20).
+pub fn mid_plane(
+    out: &Path,
+    sim: &Simulation<3, QuinticSpline>,
+    dx: f64,
+    y_mid: f64,
+    beat_time: f64,
+) -> Result<PathBuf> {
+    let p = sim.particles();
+    let slab: Vec<usize> = p.alive_indices().filter(|&i| (p.pos()[i][1] - y_mid).abs() < dx).collect();
+    let v_max = slab
+        .iter()
+        .filter(|&&i| p.status()[i].is_fluid_like())
+        .map(|&i| p.vel()[i].norm())
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    let pts: Vec<(f64, f64, RGBColor)> = slab
+        .iter()
+        .map(|&i| {
+            let x = p.pos()[i];
+            let c = if p.status()[i].is_fluid_like() {
+                figures::ramp(2.0 * p.vel()[i].norm() / v_max - 1.0)
+            } else {
+                figures::status_colour(p.status()[i])
+            };
+            (x[0], x[2], c)
+        })
+        .collect();
+    let (xs, zs) = pts.iter().fold(((f64::INFINITY, f64::NEG_INFINITY), (f64::INFINITY, f64::NEG_INFINITY)), |a, q| {
+        ((a.0 .0.min(q.0), a.0 .1.max(q.0)), (a.1 .0.min(q.1), a.1 .1.max(q.1)))
+    });
+    let path = out.join("systole_velocity.png");
+    figures::scatter(
+        &path,
+        &format!("blood speed on the mid-plane at t = {beat_time:.2} s"),
+        &figures::Frame::axes("x (mm)", "z (mm)").with_bar("|v| (mm/s)", 0.0, v_max),
+        &pts,
+        (xs.0 - 1.0, xs.1 + 1.0),
+        (zs.0 - 1.0, zs.1 + 1.0),
+        (900, 0),
+        &[],
+        3,
+    )?;
+    Ok(path)
+}
