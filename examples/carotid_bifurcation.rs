@@ -243,6 +243,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         record.samples.last().map_or(0, |s| s.fluid)
     );
     println!("{}", record::inlet_report(&sim, &stats));
+    println!("{}", record.shear_report(&geo).0);
     // The checks: no blood through the wall, flow out of every outlet, blood at the apex.
     let ok = leaked == 0 && volumes.iter().all(|&v| v > 0.0) && !pressure.is_empty();
     let split: Vec<String> =

@@ -56,7 +56,7 @@ pub use solver::{
     ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, GridAverage, HourglassControl,
     MorrisViscosity, NearWallAverage, OptionalTerm, ParticleShifting, RegionAverage, RepulsionStrength, Resume,
     Section, ShepardFilter, Simulation, SimulationBuilder, SolverParams, SummationDensity, Terms, Timings,
-    WallContinuity, WallRepulsion, WallViscosity,
+    WallContinuity, WallRepulsion, WallShear, WallShearAverage, WallSite, WallViscosity,
 };
 pub use status::LifeStatus;
 pub use terms::{PairContext, PairForce, PairGeometry};

@@ -9,7 +9,7 @@ use vtkio::model::{
     VertexNumbers, Vtk,
 };
 
-use crate::dim::to_3d;
+use crate::dim::{to_3d, Vector};
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
 
@@ -38,9 +38,38 @@ pub fn write_vtu<const D: usize>(path: &Path, particles: &Particles<D>) -> Resul
         scalar("material", IOBuffer::new(idx.iter().map(|&i| particles.material()[i] as u32).collect::<Vec<u32>>())),
         scalar("group", IOBuffer::new(idx.iter().map(|&i| particles.group()[i]).collect::<Vec<u32>>())),
     ];
+    export_points(path, "sphkit particles", points, point_data)
+}
+
+/// Writes points with named fields to one XML `.vtu` file (one vertex cell each), for what is
+/// measured at places rather than carried by particles: wall shear sites, probes. Each scalar
+/// field has one value per point, each vector field one vector per point (a missing value, such
+/// as a site without a fit, is written as NaN, which ParaView leaves blank).
+pub fn write_points_vtu<const D: usize>(
+    path: &Path,
+    points: &[Vector<D>],
+    scalars: &[(&str, Vec<f64>)],
+    vectors: &[(&str, Vec<Vector<D>>)],
+) -> Result<()> {
+    let n = points.len();
+    for (name, len) in scalars.iter().map(|(k, v)| (k, v.len())).chain(vectors.iter().map(|(k, v)| (k, v.len()))) {
+        if len != n {
+            return Err(SphError::Output(format!("{}: field {name} has {len} values for {n} points", path.display())));
+        }
+    }
+    let flat = |v: &[Vector<D>]| -> Vec<f64> { v.iter().flat_map(to_3d).collect() };
+    let mut data: Vec<Attribute> =
+        vectors.iter().map(|(name, v)| Attribute::vectors(*name).with_data(IOBuffer::new(flat(v)))).collect();
+    data.extend(scalars.iter().map(|(name, v)| Attribute::scalars(*name, 1).with_data(IOBuffer::new(v.clone()))));
+    export_points(path, "sphkit points", flat(points), data)
+}
+
+/// One vertex cell per point of `points` (flattened, 3 components each).
+fn export_points(path: &Path, title: &str, points: Vec<f64>, point_data: Vec<Attribute>) -> Result<()> {
+    let n = points.len() / 3;
     let vtk = Vtk {
         version: Version::new((1, 0)),
-        title: "sphkit particles".into(),
+        title: title.into(),
         byte_order: ByteOrder::LittleEndian,
         file_path: None,
         data: DataSet::inline(UnstructuredGridPiece {

@@ -82,3 +82,32 @@ fn a_csv_file_has_its_header_and_rows_and_refuses_a_short_row() {
     assert_eq!(std::fs::read_to_string(&path).unwrap(), "t,u\n0.5,1.25\n");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn points_with_fields_round_trip_and_a_short_field_is_refused() {
+    let dir = std::env::temp_dir().join(format!("sphkit-output-points-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("sites.vtu");
+    let pts: Vec<Vector<2>> = (0..3).map(|k| Vector::<2>::new(k as f64, 1.0)).collect();
+    let wss: Vec<Vector<2>> = (0..3).map(|k| Vector::<2>::new(0.5 * k as f64, 0.0)).collect();
+    sphkit::output::write_points_vtu(&path, &pts, &[("tawss", vec![0.1, f64::NAN, 0.3])], &[("wss", wss.clone())])
+        .unwrap();
+    let vtk = Vtk::import(&path).unwrap();
+    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else { panic!("not an unstructured grid") };
+    let Piece::Inline(piece) = &pieces[0] else { panic!("piece not inline") };
+    assert_eq!(piece.num_points(), 3);
+    let find = |name: &str| {
+        piece.data.point.iter().find_map(|a| match a {
+            Attribute::DataArray(d) if d.name == name => Some(d.data.clone()),
+            _ => None,
+        })
+    };
+    let tawss: Vec<f64> = find("tawss").unwrap().cast_into().unwrap();
+    assert_eq!((tawss[0], tawss[2]), (0.1, 0.3));
+    assert!(tawss[1].is_nan(), "a missing value is NaN");
+    let v: Vec<f64> = find("wss").unwrap().cast_into().unwrap();
+    assert_eq!(v, vec![0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0]);
+    let e = sphkit::output::write_points_vtu(&path, &pts, &[("osi", vec![0.0; 2])], &[]).unwrap_err();
+    assert!(e.to_string().contains("osi") && e.to_string().contains("2 values for 3 points"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}

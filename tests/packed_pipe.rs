@@ -7,6 +7,12 @@
 //! three wall layers, run to t = 5 (the slowest mode of the start-up decays as
 //! `exp(−5.78 ν t / R²)`, to 1e-5 by then).
 //!
+//! The wall shear stress (`Simulation::wall_shears`, 64 sites on the cylinder) of the ring pipe
+//! is within 1 % of the force balance `ρ F R/2`; the packed and lattice pipes' are printed (7.5 %
+//! and 20 % below it, `docs/validation.md`: their walls are rough at the scale of a spacing, and
+//! the velocity gradient at the geometric cylinder need not carry the whole friction there; not
+//! yet measured term by term).
+//!
 //! And Womersley flow in the same pipes, driven by `F(t) = F0 + F1 cos ωt` at α = 2 (applied by
 //! a user's boundary that adds `F(t) dt` to the fluid's velocities each step: the engine's
 //! body force is constant), against the analytic profile over the second cycle: the packed
@@ -15,8 +21,8 @@
 use sphkit::geometry::lattice;
 use sphkit::nalgebra::Complex;
 use sphkit::{
-    Boundary, LifeStatus, ParticleInit, Particles, PeriodicBox, Simulation, SimulationBuilder, SolverParams,
-    StepContext, Vector,
+    Boundary, LifeStatus, ParticleInit, Particles, PeriodicBox, Section, Simulation, SimulationBuilder, SolverParams,
+    StepContext, Vector, WallSite,
 };
 use sphkit_boundaries::profiles::{Womersley, WomersleyGeometry};
 use sphkit_boundaries::Periodic;
@@ -169,6 +175,31 @@ fn a_packed_pipe_is_closer_to_poiseuille_than_the_lattice() {
             100.0 * rms
         );
         assert_eq!(left, 0, "{layout:?}: fluid through the wall");
+        // Wall shear on the cylinder against ρ F R/2 (the force balance) and 4 μ Q/(π R³) of the
+        // measured flow rate.
+        let sites: Vec<WallSite<3>> = (0..64)
+            .map(|k| {
+                let (x, th) = ((k / 16) as f64 * 0.25 * LX + 0.1 * DX, (k % 16) as f64 * std::f64::consts::PI / 8.0);
+                let out = Vector::<3>::new(0.0, th.cos(), th.sin());
+                WallSite::new(Vector::<3>::new(x, 0.0, 0.0) + out * R, -out).unwrap()
+            })
+            .collect();
+        let tau: Vec<f64> = sim.wall_shears(&sites, 3.0 * DX).iter().map(|s| s.expect("a fit").stress[0]).collect();
+        let mean = tau.iter().sum::<f64>() / tau.len() as f64;
+        let spread = tau.iter().map(|t| (t / mean - 1.0).abs()).fold(0.0, f64::max);
+        let q = sim.flux(&Section::new(Vector::<3>::new(0.5 * LX, 0.0, 0.0), Vector::<3>::x(), R + DX).unwrap());
+        let (balance, from_q) = (F * R / 2.0, 4.0 * NU * q / (std::f64::consts::PI * R.powi(3)));
+        eprintln!(
+            "  wall shear {mean:.4} (ρFR/2 {balance:.4}: {:+.2} %; 4μQ/πR³ {from_q:.4}: {:+.2} %), largest site off the mean {:.1} %",
+            100.0 * (mean / balance - 1.0),
+            100.0 * (mean / from_q - 1.0),
+            100.0 * spread
+        );
+        if layout == Layout::Rings {
+            // The smooth wall: the viscous stress at the wall carries the whole friction.
+            assert!((mean / balance - 1.0).abs() < 0.01, "rings: wall shear {mean} against ρFR/2 {balance}");
+            assert!(spread < 0.03, "rings: a site {:.1} % off the mean", 100.0 * spread);
+        }
         result.push((layout, worst, rms));
     }
     let (lattice, packed) = (result[0], result[1]);

@@ -56,7 +56,7 @@ mod walls;
 pub use channel::Channel;
 pub use openings::{Opening, KILLER_H};
 pub use packing::{Packed, Packing};
-pub use shapes::{fill, wall_shell, Ball, Cuboid, Implicit, Shape, TaperedTube, Union};
+pub use shapes::{fill, wall_shell, wall_sites, Ball, Cuboid, Implicit, Shape, TaperedTube, Union};
 pub use walls::{polyline_wall, Side};
 
 /// What turns places into particles: the spacing `dx` (each particle at a lattice site stands

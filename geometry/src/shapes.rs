@@ -310,9 +310,54 @@ pub fn wall_shell<const D: usize>(
         .collect())
 }
 
+/// Wall-shear sites (`sphkit::WallSite`) on the surface of `shape` beside the given points
+/// (typically the first layer of wall particles, `0 ≤ d < dx`): each point is moved along the
+/// distance's gradient onto the surface, `x − d ∇d`, and the site's normal is `−∇d`, into the
+/// fluid. `step` is the difference step of the gradient (a small fraction of the spacing). A
+/// point farther than `reach` from the surface is refused: its projection would not be the
+/// wall it stands for.
+pub fn wall_sites<const D: usize>(
+    shape: &dyn Shape<D>,
+    points: &[Vector<D>],
+    step: f64,
+    reach: f64,
+) -> Result<Vec<sphkit::WallSite<D>>> {
+    positive("gradient step", step)?;
+    positive("wall site reach", reach)?;
+    points
+        .iter()
+        .map(|x| {
+            finite("wall site point", x)?;
+            let d = shape.distance_within(x, 2.0 * reach);
+            if d.abs() > reach {
+                return Err(SphError::param("wall site distance", d, format!("more than {reach} from the surface")));
+            }
+            let n = shape.normal_within(x, step, 2.0 * reach);
+            sphkit::WallSite::new(x - n * d, -n)
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wall_sites_lie_on_the_surface_with_the_normal_inwards() {
+        let ball = Ball::<3>::new(Vector::<3>::zeros(), 1.0).unwrap();
+        let pts: Vec<Vector<3>> = (0..50)
+            .map(|k| {
+                let (a, b) = (k as f64 * 0.37, k as f64 * 0.91);
+                Vector::<3>::new(a.cos() * b.sin(), a.sin() * b.sin(), b.cos()) * (1.0 + 0.002 * k as f64)
+            })
+            .collect();
+        let sites = wall_sites(&ball, &pts, 1e-4, 0.2).unwrap();
+        for (s, x) in sites.iter().zip(&pts) {
+            assert!((s.point.norm() - 1.0).abs() < 1e-6, "{}", s.point.norm());
+            assert!((s.normal + x.normalize()).norm() < 1e-6, "{:?}", s.normal);
+        }
+        assert!(wall_sites(&ball, &[Vector::<3>::new(2.0, 0.0, 0.0)], 1e-4, 0.2).is_err());
+    }
 
     #[test]
     fn a_box_has_the_exact_distance_inside_and_outside() {

@@ -35,6 +35,7 @@ mod probes;
 mod rates;
 mod sampled;
 mod setup_check;
+mod wall_shear;
 
 pub use params::{
     ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, HourglassControl, MorrisViscosity,
@@ -43,6 +44,7 @@ pub use params::{
 };
 pub use probes::{GridAverage, NearWallAverage, RegionAverage, Section};
 pub use sampled::Resume;
+pub use wall_shear::{WallShear, WallShearAverage, WallSite};
 
 use std::time::{Duration, Instant};
 

@@ -45,7 +45,7 @@ impl<const D: usize> Section<D> {
 
 impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
     /// Whether particle `i` carries the flow's own state (an adult or new-born of a fluid).
-    fn samples_flow(&self, i: usize) -> bool {
+    pub(super) fn samples_flow(&self, i: usize) -> bool {
         let p = &self.particles;
         matches!(p.status()[i], LifeStatus::Adult | LifeStatus::NewBorn) && !self.mat[p.material()[i]].solid
     }

@@ -10,7 +10,7 @@ use std::sync::{Arc, Mutex};
 use plotters::style::RGBColor;
 use serde::{Deserialize, Serialize};
 use sphkit::output::Csv;
-use sphkit::{LifeStatus, Result, Simulation, Tensor, Vector};
+use sphkit::{LifeStatus, Result, Simulation, Tensor, Vector, WallShearAverage, WallSite};
 use sphkit_boundaries::profiles::Womersley;
 use sphkit_boundaries::LifecycleStats;
 use sphkit_kernels::QuinticSpline;
@@ -54,7 +54,17 @@ pub struct Record {
     pub samples: Vec<Sample>,
     /// The most blood particles found more than a spacing outside the wall at any output.
     pub leaked: usize,
+    /// Wall shear sites: the first wall layer's particles projected onto the wall.
+    pub sites: Vec<WallSite<3>>,
+    /// Wall shear statistics over the recorded beat.
+    pub shear: WallShearAverage<3>,
 }
+
+/// A wall probe's name, TAWSS (Pa) and OSI averaged over the sites beside it.
+pub type ProbeShear = (String, Option<f64>, Option<f64>);
+
+/// Radius of the wall shear fit, in particle spacings.
+const SHEAR_RADIUS: f64 = 3.0;
 
 impl Record {
     /// An empty record for a run built by [`super::build_in`] from `geo` and `cfg`.
@@ -78,7 +88,23 @@ impl Record {
                     .map(|i| p.id()[i])
             })
             .collect();
+        // The first wall layer, moved along the distance's gradient onto the wall.
+        let sites: Vec<WallSite<3>> = p
+            .alive_indices()
+            .filter(|&i| p.status()[i] == LifeStatus::Wall)
+            .filter_map(|i| {
+                let x = p.pos()[i];
+                let d = geo.signed_distance(&x);
+                (0.0..cfg.dx).contains(&d).then(|| {
+                    let n = geo.normal(&x, 0.05 * cfg.dx);
+                    WallSite::new(x - n * d, -n).expect("a finite site")
+                })
+            })
+            .collect();
+        let shear = WallShearAverage::new(sites.len());
         Self {
+            sites,
+            shear,
             dx: cfg.dx,
             every: cfg.every,
             t_fill: cfg.t_fill,
@@ -134,6 +160,47 @@ impl Record {
             probes,
         });
         (self.last_in, self.last_out) = (m_in, m_out);
+        if t > self.t_fill + 1e-9 {
+            let shears = sim.wall_shears(&self.sites, SHEAR_RADIUS * self.dx);
+            self.shear.add(t, &shears).expect("one sample per site");
+        }
+    }
+
+    /// TAWSS and OSI averaged over the sites within two spacings of each wall probe: a line to
+    /// print, and the values per probe.
+    pub fn shear_report(&self, geo: &Geometry) -> (String, Vec<ProbeShear>) {
+        let (tawss, osi) = (self.shear.tawss(), self.shear.osi());
+        let near: Vec<ProbeShear> = geo
+            .wall_probes
+            .iter()
+            .map(|(name, x)| {
+                let ks: Vec<usize> = (0..self.sites.len())
+                    .filter(|&k| (self.sites[k].point - x).norm() < 2.0 * self.dx && tawss[k].is_some())
+                    .collect();
+                let mean = |v: &[Option<f64>]| {
+                    let vals: Vec<f64> = ks.iter().filter_map(|&k| v[k]).collect();
+                    (!vals.is_empty()).then(|| vals.iter().sum::<f64>() / vals.len() as f64)
+                };
+                (name.clone(), mean(&tawss), mean(&osi))
+            })
+            .collect();
+        let show = |v: Option<f64>, d: usize| v.map_or("n/a".to_string(), |v| format!("{v:.d$}"));
+        let parts: Vec<String> =
+            near.iter().map(|(n, t, o)| format!("{n} {} Pa / {}", show(*t, 2), show(*o, 3))).collect();
+        // The fit needs the near-wall profile to span several of its radii: with the radius more
+        // than half the CCA's, the shear is the vessel's noise, not its flow.
+        let fit = SHEAR_RADIUS * self.dx;
+        let caveat = if fit > 0.5 * super::R_CCA {
+            format!("NOT RESOLVED: fit radius {fit:.2} mm against the CCA radius {} mm; use --full", super::R_CCA)
+        } else {
+            "a lattice wall reads low, docs/validation.md".to_string()
+        };
+        let line = format!(
+            "  TAWSS / OSI over the beat beside the wall probes ({} sites; {caveat}): {}",
+            self.sites.len(),
+            parts.join("; ")
+        );
+        (line, near)
     }
 
     /// The outputs of the recorded beat (after the filling time).
@@ -208,6 +275,9 @@ impl Record {
             csv.row(&row)?;
         }
         written.push(csv.finish()?);
+        if !self.sites.is_empty() && self.shear.window().is_some() {
+            written.extend(self.write_shear(out)?);
+        }
 
         let pressure = self.apex_pressure();
         let fig_p = out.join("bifurcation_pressure.png");
@@ -271,6 +341,60 @@ impl Record {
                 &[],
             )?;
             written.push(fig_probes);
+        }
+        Ok(written)
+    }
+}
+
+impl Record {
+    /// `wall_shear.vtu` (sites with TAWSS, OSI, RRT and the mean shear vector; NaN where no fit)
+    /// and the TAWSS and OSI maps seen from −y (`tawss.png`, `osi.png`).
+    fn write_shear(&self, out: &Path) -> Result<Vec<PathBuf>> {
+        let nan = |v: Vec<Option<f64>>| -> Vec<f64> { v.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect() };
+        let (tawss, osi) = (self.shear.tawss(), self.shear.osi());
+        let mean: Vec<Vector<3>> =
+            self.shear.mean().into_iter().map(|m| m.unwrap_or(Vector::<3>::repeat(f64::NAN))).collect();
+        let points: Vec<Vector<3>> = self.sites.iter().map(|s| s.point).collect();
+        let vtu = out.join("wall_shear.vtu");
+        sphkit::output::write_points_vtu(
+            &vtu,
+            &points,
+            &[("tawss_Pa", nan(tawss.clone())), ("osi", nan(osi.clone())), ("rrt_per_Pa", nan(self.shear.rrt()))],
+            &[("mean_wss_Pa", mean)],
+        )?;
+        let mut written = vec![vtu];
+        let (lo, hi) = points
+            .iter()
+            .fold((Vector::<3>::repeat(f64::INFINITY), Vector::<3>::repeat(f64::NEG_INFINITY)), |(lo, hi), x| {
+                (lo.inf(x), hi.sup(x))
+            });
+        let (w0, w1) = self.shear.window().unwrap_or((0.0, 0.0));
+        for (file, label, values) in [("tawss.png", "TAWSS (Pa)", &tawss), ("osi.png", "OSI", &osi)] {
+            // The colour scale ends at the 95th percentile: a few sites by the outlets' killers,
+            // where the fit reaches dying particles, would otherwise wash out the rest.
+            let mut sorted: Vec<f64> = values.iter().flatten().copied().collect();
+            sorted.sort_by(f64::total_cmp);
+            let top = sorted.get((0.95 * sorted.len() as f64) as usize).copied().unwrap_or(0.0).max(1e-12);
+            // Far side first, so that the near wall (small y) is drawn on top.
+            let mut order: Vec<usize> = (0..points.len()).filter(|&k| values[k].is_some()).collect();
+            order.sort_by(|&a, &b| points[b][1].total_cmp(&points[a][1]));
+            let pts: Vec<(f64, f64, RGBColor)> = order
+                .iter()
+                .map(|&k| (points[k][0], points[k][2], figures::ramp(2.0 * values[k].unwrap() / top - 1.0)))
+                .collect();
+            let path = out.join(file);
+            figures::scatter(
+                &path,
+                &format!("{label} on the wall over t = {w0:.2}–{w1:.2} s, seen from −y"),
+                &figures::Frame::axes("x (mm)", "z (mm)").with_bar(label, 0.0, top),
+                &pts,
+                (lo[0] - 1.0, hi[0] + 1.0),
+                (lo[2] - 1.0, hi[2] + 1.0),
+                (900, 0),
+                &[],
+                3,
+            )?;
+            written.push(path);
         }
         Ok(written)
     }
