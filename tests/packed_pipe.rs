@@ -13,6 +13,10 @@
 //! the velocity gradient at the geometric cylinder need not carry the whole friction there; not
 //! yet measured term by term).
 //!
+//! In the ring pipe, a reversing Womersley flow (α = 2, the oscillating force five times the
+//! mean): the wall shear's mean, first-harmonic amplitude and phase against the analytic
+//! `−μ ∂u/∂r` at the wall (bounds 5 % and 10°), its OSI printed beside the exact one.
+//!
 //! And Womersley flow in the same pipes, driven by `F(t) = F0 + F1 cos ωt` at α = 2 (applied by
 //! a user's boundary that adds `F(t) dt` to the fluid's velocities each step: the engine's
 //! body force is constant), against the analytic profile over the second cycle: the packed
@@ -177,13 +181,7 @@ fn a_packed_pipe_is_closer_to_poiseuille_than_the_lattice() {
         assert_eq!(left, 0, "{layout:?}: fluid through the wall");
         // Wall shear on the cylinder against ρ F R/2 (the force balance) and 4 μ Q/(π R³) of the
         // measured flow rate.
-        let sites: Vec<WallSite<3>> = (0..64)
-            .map(|k| {
-                let (x, th) = ((k / 16) as f64 * 0.25 * LX + 0.1 * DX, (k % 16) as f64 * std::f64::consts::PI / 8.0);
-                let out = Vector::<3>::new(0.0, th.cos(), th.sin());
-                WallSite::new(Vector::<3>::new(x, 0.0, 0.0) + out * R, -out).unwrap()
-            })
-            .collect();
+        let sites = cylinder_sites();
         let tau: Vec<f64> = sim.wall_shears(&sites, 3.0 * DX).iter().map(|s| s.expect("a fit").stress[0]).collect();
         let mean = tau.iter().sum::<f64>() / tau.len() as f64;
         let spread = tau.iter().map(|t| (t / mean - 1.0).abs()).fold(0.0, f64::max);
@@ -229,17 +227,7 @@ fn womersley_flow_in_the_packed_and_the_lattice_pipe() {
         for k in 0..=16 {
             let t = period * (1.0 + k as f64 / 16.0);
             sim.run_until(t).unwrap();
-            let p = sim.particles();
-            let bins = (R / DX).round() as usize;
-            let mut sum = vec![(0.0, 0.0, 0usize); bins];
-            for i in p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult) {
-                let r = radius(&p.pos()[i]);
-                let b = ((((R - r) / DX).max(0.0)) as usize).min(bins - 1);
-                sum[b].0 += p.vel()[i][0];
-                sum[b].1 += exact.velocity(r, sim.time());
-                sum[b].2 += 1;
-            }
-            let e = sum.iter().filter(|b| b.2 > 0).map(|b| (b.0 - b.1).abs() / b.2 as f64).fold(0.0, f64::max);
+            let e = bin_error(&sim, &exact);
             worst = worst.max(e / peak);
         }
         let left = sim.fluid_outside(|x| radius(x) < R + 0.5 * DX);
@@ -249,4 +237,101 @@ fn womersley_flow_in_the_packed_and_the_lattice_pipe() {
         result.push(worst);
     }
     assert!(result[1] < result[0], "packed {} against lattice {}", result[1], result[0]);
+}
+
+/// The largest error of the mean axial velocity over bins one spacing wide in the distance from
+/// the wall, against the analytic Womersley profile at the simulation's time.
+fn bin_error(sim: &Simulation<3, QuinticSpline>, exact: &Womersley) -> f64 {
+    let p = sim.particles();
+    let bins = (R / DX).round() as usize;
+    let mut sum = vec![(0.0, 0.0, 0usize); bins];
+    for i in p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Adult) {
+        let r = radius(&p.pos()[i]);
+        let b = ((((R - r) / DX).max(0.0)) as usize).min(bins - 1);
+        sum[b].0 += p.vel()[i][0];
+        sum[b].1 += exact.velocity(r, sim.time());
+        sum[b].2 += 1;
+    }
+    sum.iter().filter(|b| b.2 > 0).map(|b| (b.0 - b.1).abs() / b.2 as f64).fold(0.0, f64::max)
+}
+
+/// 64 wall shear sites on the cylinder, at four stations along the axis.
+fn cylinder_sites() -> Vec<WallSite<3>> {
+    (0..64)
+        .map(|k| {
+            let (x, th) = ((k / 16) as f64 * 0.25 * LX + 0.1 * DX, (k % 16) as f64 * std::f64::consts::PI / 8.0);
+            let out = Vector::<3>::new(0.0, th.cos(), th.sin());
+            WallSite::new(Vector::<3>::new(x, 0.0, 0.0) + out * R, -out).unwrap()
+        })
+        .collect()
+}
+
+/// The first harmonic `(2/N) Σ f_k e^{−iωt_k}` of samples over one period.
+fn harmonic(samples: &[(f64, f64)], omega: f64) -> Complex<f64> {
+    let n = samples.len() as f64;
+    samples.iter().map(|&(t, f)| Complex::from_polar(2.0 * f / n, -omega * t)).sum()
+}
+
+#[test]
+fn wall_shear_of_a_reversing_womersley_flow_in_the_ring_pipe() {
+    // α = 2; the oscillating force five times the mean, so that the flow reverses at the
+    // centreline and at the wall over part of the cycle.
+    let omega = 4.0 * NU / (R * R);
+    let (f0, f1) = (0.4, 2.0);
+    let exact = Womersley::from_pressure_gradient(
+        WomersleyGeometry::Pipe { radius: R },
+        NU,
+        omega,
+        f0,
+        vec![Complex::new(f1, 0.0)],
+    )
+    .unwrap();
+    // μ = ρν = ν here. The analytic wall shear −μ ∂u/∂r at r = R, one-sided second order.
+    let eps = 1e-4 * R;
+    let tau_exact = |t: f64| {
+        -NU * (3.0 * exact.velocity(R, t) - 4.0 * exact.velocity(R - eps, t) + exact.velocity(R - 2.0 * eps, t))
+            / (2.0 * eps)
+    };
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let peak = (0..64).map(|k| exact.velocity(0.0, period * k as f64 / 64.0).abs()).fold(0.0, f64::max);
+    let lowest = (0..64).map(|k| exact.velocity(0.0, period * k as f64 / 64.0)).fold(f64::INFINITY, f64::min);
+    assert!(lowest < 0.0, "the set-up should reverse the flow: lowest centreline velocity {lowest}");
+    let mut sim = build(Layout::Rings, Some(Pulse { f0, f1, omega }));
+    let sites = cylinder_sites();
+    let (mut sph, mut analytic, mut worst_profile) = (Vec::new(), Vec::new(), 0.0f64);
+    let mut stats = sphkit::WallShearAverage::<3>::new(sites.len());
+    for k in 0..32 {
+        let t = period * (1.0 + k as f64 / 32.0);
+        sim.run_until(t).unwrap();
+        let shears = sim.wall_shears(&sites, 3.0 * DX);
+        stats.add(t, &shears).unwrap();
+        let mean = shears.iter().map(|s| s.expect("a fit").stress[0]).sum::<f64>() / sites.len() as f64;
+        sph.push((t, mean));
+        analytic.push((t, tau_exact(t)));
+        worst_profile = worst_profile.max(bin_error(&sim, &exact) / peak);
+    }
+    let (a_sph, a_exact) = (harmonic(&sph, omega), harmonic(&analytic, omega));
+    let mean = |v: &[(f64, f64)]| v.iter().map(|x| x.1).sum::<f64>() / v.len() as f64;
+    let amplitude = a_sph.norm() / a_exact.norm() - 1.0;
+    let phase = ((a_sph / a_exact).arg()).to_degrees();
+    let tau_peak = analytic.iter().map(|x| x.1.abs()).fold(0.0, f64::max);
+    let worst = sph.iter().zip(&analytic).map(|(a, b)| (a.1 - b.1).abs()).fold(0.0, f64::max) / tau_peak;
+    let osi = stats.osi().iter().map(|o| o.unwrap()).sum::<f64>() / sites.len() as f64;
+    let osi_exact = {
+        let (s, a): (f64, f64) = analytic.iter().fold((0.0, 0.0), |(s, a), x| (s + x.1, a + x.1.abs()));
+        0.5 * (1.0 - s.abs() / a)
+    };
+    let left = sim.fluid_outside(|x| radius(x) < R + 0.5 * DX);
+    eprintln!(
+        "reversing Womersley α = 2, rings: wall shear mean {:.4} (exact {:.4}), first harmonic amplitude {:+.2} %, phase {phase:+.1}°, largest error {:.2} % of the peak {tau_peak:.3}; OSI {osi:.4} (exact {osi_exact:.4}); profile {:.2} % of the peak velocity {peak:.3}; {left} outside",
+        mean(&sph),
+        mean(&analytic),
+        100.0 * amplitude,
+        100.0 * worst,
+        100.0 * worst_profile
+    );
+    assert_eq!(left, 0);
+    assert!(amplitude.abs() < 0.05, "wall shear amplitude {:.2} % off", 100.0 * amplitude);
+    assert!(phase.abs() < 10.0, "wall shear phase {phase:.1}° off");
+    assert!(worst_profile < 0.05, "profile {:.2} % of the peak", 100.0 * worst_profile);
 }
