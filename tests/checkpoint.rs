@@ -278,3 +278,41 @@ fn a_sampled_run_stopped_and_resumed_ends_as_the_run_that_never_stopped() {
         Err(SphError::InvalidParameter { .. })
     ));
 }
+
+/// A 2D channel full of Poiseuille flow with a Windkessel outlet, whose capacitor and filtered
+/// flow are state a checkpoint must carry.
+fn windkessel_channel() -> Simulation<2, sphkit_kernels::QuinticSpline> {
+    use sphkit::{Particles, SimulationBuilder, Vector};
+    use sphkit_boundaries::{profiles, Inlet, Lifecycle, Outlet, Windkessel};
+    use sphkit_geometry::{Channel, Resolution};
+    use sphkit_kernels::QuinticSpline;
+    let dx = 1.0 / 12.0;
+    let res = Resolution::<2>::new(dx, dx, 1.0).unwrap();
+    let channel = Channel::new(Vector::<2>::zeros(), Vector::<2>::x(), 1.5, 1.0).unwrap();
+    let velocity = profiles::parabolic_channel(channel.start(), Vector::<2>::x(), 0.5, 1.0).unwrap();
+    let mut particles: Vec<_> = channel.walls(dx, 3, 3.0 * dx).unwrap().iter().map(|s| res.wall(s.pos)).collect();
+    particles.extend(channel.inlet(dx).unwrap().inlet(&res, 0, &QuinticSpline, &velocity));
+    particles.extend(channel.outlet(dx).unwrap().outlet(&res, 1));
+    particles
+        .extend(channel.fluid(dx, dx, 1.5).unwrap().into_iter().map(|x| res.fluid(x).with_velocity(velocity(&x, 0.0))));
+    let rcr = Windkessel::new(0.5, 0.2, 2.0, 0.0).unwrap().with_flow_filter(0.05).unwrap();
+    let lifecycle =
+        Lifecycle::new().inlet(0, Inlet::new("inlet", velocity, 1.0)).outlet(1, Outlet::new("outlet").with_model(rcr));
+    SimulationBuilder::new(Particles::from_inits(particles).unwrap(), QuinticSpline)
+        .material(sphkit_materials::NewtonianFluid::new(1.0, 10.0, 0.1).unwrap())
+        .boundary(lifecycle)
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn windkessel_outlet_goes_on_bitwise() {
+    let sim = stop_and_go("windkessel", windkessel_channel, 150);
+    let p = sim.particles();
+    let dying: Vec<f64> =
+        p.alive_indices().filter(|&i| p.status()[i] == sphkit::LifeStatus::Dying).map(|i| p.p()[i]).collect();
+    assert!(
+        !dying.is_empty() && dying.iter().all(|&x| x > 0.0),
+        "the Windkessel's pressure was not exercised: {dying:?}"
+    );
+}

@@ -6,6 +6,9 @@
 //!   (section 4.3 of the reference paper): any number of inlets and outlets of any shape.
 //! * [`Planes`]: birth and death planes (the paper's first solution, section 4.2, and the
 //!   DualSPHysics-style buffer threshold).
+//! * [`OutletPressure`]: how a lifecycle outlet's pressure is set: [`FixedPressure`],
+//!   [`PrescribedPressure`] `p(t)`, or the three-element [`Windkessel`] driven by the outlet's
+//!   flow.
 //! * [`Periodic`]: the domain wraps along chosen axes (inlet and outlet must match).
 //! * [`MovingWall`]: wall particles with a prescribed velocity, translating (a piston) or
 //!   sliding along themselves (a driven lid).
@@ -15,11 +18,13 @@
 
 mod lifecycle;
 mod moving_wall;
+mod outlet_pressure;
 mod periodic;
 mod planes;
 pub mod profiles;
 
 pub use lifecycle::{nearest_distance, FlowCounter, Inlet, Lifecycle, LifecycleStats, Outlet};
 pub use moving_wall::{MotionFn, MovingWall};
+pub use outlet_pressure::{FixedPressure, OutletPressure, PrescribedPressure, Windkessel};
 pub use periodic::Periodic;
 pub use planes::{BirthPlane, DeathPlane, Planes, PlanesStats};

@@ -4,7 +4,8 @@ use std::sync::{Arc, Mutex};
 
 use sphkit::{Boundary, LifeStatus, NeighbourList, ParticleInit, Particles, Result, SphError, StepContext, Vector};
 
-use crate::profiles::{ScalarFn, VelocityFn};
+use crate::outlet_pressure::{FixedPressure, OutletPressure};
+use crate::profiles::VelocityFn;
 
 /// Births, deaths and mass through one inlet or outlet, in the last step and since the start.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -74,8 +75,8 @@ pub struct Inlet<const D: usize> {
 pub struct Outlet {
     /// Name for messages and CSV headers.
     pub name: String,
-    /// Pressure prescribed to its dying particles (default 0).
-    pub pressure: ScalarFn,
+    /// How the pressure of its dying particles is set (default: fixed at 0).
+    pub pressure: Box<dyn OutletPressure>,
 }
 
 impl<const D: usize> Inlet<D> {
@@ -102,18 +103,25 @@ impl<const D: usize> Inlet<D> {
 impl Outlet {
     /// An outlet with zero pressure.
     pub fn new(name: &str) -> Self {
-        Self { name: name.into(), pressure: Arc::new(|_| 0.0) }
+        Self { name: name.into(), pressure: Box::new(FixedPressure(0.0)) }
     }
 
     /// Prescribes a constant pressure to the dying particles.
     pub fn with_pressure(mut self, p: f64) -> Self {
-        self.pressure = Arc::new(move |_| p);
+        self.pressure = Box::new(FixedPressure(p));
         self
     }
 
     /// Prescribes a pressure `p(t)` to the dying particles.
     pub fn with_pressure_fn(mut self, p: impl Fn(f64) -> f64 + Send + Sync + 'static) -> Self {
-        self.pressure = Arc::new(p);
+        self.pressure = crate::outlet_pressure::prescribed(p);
+        self
+    }
+
+    /// Sets the pressure by a model that may respond to the outlet's flow, e.g. a
+    /// [`crate::Windkessel`]; see [`OutletPressure`].
+    pub fn with_model(mut self, model: impl OutletPressure + 'static) -> Self {
+        self.pressure = Box::new(model);
         self
     }
 }
@@ -153,6 +161,8 @@ pub struct Lifecycle<const D: usize> {
     dying: Vec<(usize, usize)>,
     deaths: Vec<(usize, usize)>,
     backflow: Vec<(usize, usize)>,
+    /// Volume that turned dying at each outlet in the step (scratch).
+    outflow: Vec<f64>,
 }
 
 impl<const D: usize> Default for Lifecycle<D> {
@@ -172,6 +182,7 @@ impl<const D: usize> Lifecycle<D> {
             dying: Vec::new(),
             deaths: Vec::new(),
             backflow: Vec::new(),
+            outflow: Vec::new(),
         }
     }
 
@@ -317,17 +328,22 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
 
     /// The flow counters: everything else is in the particles' status and group tags.
     fn save_state(&self) -> Result<Vec<u8>> {
-        sphkit::checkpoint::encode("lifecycle counters", &*self.stats.lock().unwrap())
+        let models: Vec<Vec<f64>> = self.outlets.iter().map(|(_, o)| o.pressure.state()).collect();
+        sphkit::checkpoint::encode("lifecycle counters", &(&*self.stats.lock().unwrap(), models))
     }
 
     fn restore_state(&mut self, state: &[u8]) -> Result<()> {
-        let stats: LifecycleStats = sphkit::checkpoint::decode("lifecycle counters", state)?;
-        restore_counters("lifecycle", &self.stats, stats, |s| (s.inlets.len(), s.outlets.len()))
+        let (stats, models): (LifecycleStats, Vec<Vec<f64>>) = sphkit::checkpoint::decode("lifecycle counters", state)?;
+        restore_counters("lifecycle", &self.stats, stats, |s| (s.inlets.len(), s.outlets.len()))?;
+        for ((_, o), m) in self.outlets.iter_mut().zip(&models) {
+            o.pressure.set_state(m)?;
+        }
+        Ok(())
     }
 
     /// Per inlet: its group, density, birth spacing and prescribed velocity at its mothers and
-    /// new-borns at [`sphkit::checkpoint::FINGERPRINT_TIMES`]; per outlet: its group and
-    /// pressure at those times.
+    /// new-borns at [`sphkit::checkpoint::FINGERPRINT_TIMES`]; per outlet: its group, its
+    /// pressure model's name and [`OutletPressure::fingerprint`].
     fn fingerprint(&self, particles: &Particles<D>) -> Vec<(String, Vec<u8>)> {
         let mut parts = Vec::new();
         for (g, inlet) in &self.inlets {
@@ -341,10 +357,8 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         }
         for (g, outlet) in &self.outlets {
             let mut bytes = g.to_le_bytes().to_vec();
-            sphkit::checkpoint::push_f64s(
-                &mut bytes,
-                sphkit::checkpoint::FINGERPRINT_TIMES.map(|t| (outlet.pressure)(t)),
-            );
+            bytes.extend_from_slice(outlet.pressure.name().as_bytes());
+            sphkit::checkpoint::push_f64s(&mut bytes, outlet.pressure.fingerprint());
             parts.push((format!("outlet `{}`", outlet.name), bytes));
         }
         parts
@@ -483,10 +497,20 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             particles.spawn(copy)?;
             stats.inlets[k].add(mass);
         }
+        // The volume that reached each outlet this step drives its pressure model before the
+        // new dying particles take the pressure.
+        self.outflow.clear();
+        self.outflow.resize(self.outlets.len(), 0.0);
+        for &(i, o) in &self.dying {
+            self.outflow[o] += particles.mass()[i] / particles.rho()[i];
+        }
+        for ((_, outlet), &v) in self.outlets.iter_mut().zip(&self.outflow) {
+            outlet.pressure.advance(ctx.time, ctx.dt, v);
+        }
         for &(i, o) in &self.dying {
             particles.status_mut()[i] = LifeStatus::Dying;
             particles.group_mut()[i] = self.outlets[o].0;
-            particles.p_mut()[i] = (self.outlets[o].1.pressure)(ctx.time);
+            particles.p_mut()[i] = self.outlets[o].1.pressure.pressure(ctx.time);
             stats.outlets[o].total_dying += 1;
         }
         for &(i, o) in &self.deaths {
@@ -518,7 +542,7 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
                 }
                 LifeStatus::Dying => {
                     if let Some(o) = self.outlet_index(f.group[i]) {
-                        f.p[i] = (self.outlets[o].1.pressure)(time);
+                        f.p[i] = self.outlets[o].1.pressure.pressure(time);
                     }
                 }
                 _ => {}
