@@ -137,6 +137,34 @@ fn draw_bar(area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>, bar: 
     Ok(())
 }
 
+/// The chart of a particle picture on `area`: caption and labelled axes when text can be
+/// drawn, no grid, the ranges `x` and `y`.
+fn framed_chart<'a, 'b>(
+    area: &'a DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>,
+    caption: &str,
+    frame: &Frame<'_>,
+    x: (f64, f64),
+    y: (f64, f64),
+    text: bool,
+) -> sphkit::Result<
+    ChartContext<
+        'a,
+        BitMapBackend<'b>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+> {
+    let mut b = ChartBuilder::on(area);
+    b.margin(10);
+    if text {
+        b.caption(caption, ("sans-serif", 20)).x_label_area_size(45).y_label_area_size(60);
+    }
+    let mut chart = b.build_cartesian_2d(x.0..x.1, y.0..y.1).map_err(err)?;
+    if text {
+        chart.configure_mesh().disable_mesh().x_desc(frame.x).y_desc(frame.y).draw().map_err(err)?;
+    }
+    Ok(chart)
+}
+
 /// A scatter plot of coloured points (particles) with a caption, labelled axes, a legend and,
 /// where the colours carry a value, a colour bar; `size.1 = 0` keeps equal axis scales.
 #[allow(clippy::too_many_arguments)] // a plotting call: every argument is one visible choice
@@ -165,15 +193,7 @@ pub fn scatter(
     let root = BitMapBackend::new(path, (width + bar_width, height)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (main, side) = root.split_horizontally(width);
-    let mut b = ChartBuilder::on(&main);
-    b.margin(10);
-    if text {
-        b.caption(caption, ("sans-serif", 20)).x_label_area_size(45).y_label_area_size(60);
-    }
-    let mut chart = b.build_cartesian_2d(x.0..x.1, y.0..y.1).map_err(err)?;
-    if text {
-        chart.configure_mesh().disable_mesh().x_desc(frame.x).y_desc(frame.y).draw().map_err(err)?;
-    }
+    let mut chart = framed_chart(&main, caption, frame, x, y, text)?;
     chart.draw_series(points.iter().map(|&(px, py, c)| Circle::new((px, py), marker, c.filled()))).map_err(err)?;
     if text {
         for (name, c) in legend.iter() {
@@ -215,15 +235,7 @@ pub fn arrows(
     let height = ((width as f64 * aspect) as u32 + if text { 110 } else { 20 }).max(120);
     let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let mut b = ChartBuilder::on(&root);
-    b.margin(10);
-    if text {
-        b.caption(caption, ("sans-serif", 20)).x_label_area_size(45).y_label_area_size(60);
-    }
-    let mut chart = b.build_cartesian_2d(x.0..x.1, y.0..y.1).map_err(err)?;
-    if text {
-        chart.configure_mesh().disable_mesh().x_desc(frame.x).y_desc(frame.y).draw().map_err(err)?;
-    }
+    let mut chart = framed_chart(&root, caption, frame, x, y, text)?;
     chart.draw_series(background.iter().map(|&(px, py, c)| Circle::new((px, py), 2, c.filled()))).map_err(err)?;
     for &((x0, y0), (vx, vy)) in arrows {
         let tip = (x0 + vx, y0 + vy);

@@ -148,7 +148,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let wsum: f64 = near.iter().map(|x| x.1).sum();
         // An ill-spanned fit (particles on a line, or all at one distance) has a singular
         // normal matrix: Cholesky fails or its pivots collapse.
-        let chol = normal_matrix.clone().cholesky()?;
+        let chol = normal_matrix.cholesky()?;
         let diag_min = chol.l().diagonal().iter().fold(f64::INFINITY, |a, &b| a.min(b));
         let diag_max = chol.l().diagonal().iter().fold(0.0f64, |a, &b| a.max(b));
         if diag_min.is_nan() || diag_min <= 1e-6 * diag_max {
