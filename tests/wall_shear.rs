@@ -119,6 +119,10 @@ fn poiseuille_wall_shear_follows_the_series_and_matches_the_flow_rate() {
     let mut steady = None;
     poiseuille::run(&cfg, |sim, c| {
         let shears = sim.wall_shears(&sites, 3.0 * dx);
+        // The binned search of many sites (across the periodic ends too) finds what one site's
+        // pass over the whole store finds, and the fit adds it up in the same order.
+        let one_by_one: Vec<_> = sites.iter().map(|s| sim.wall_shear(s, 3.0 * dx)).collect();
+        assert_eq!(shears, one_by_one, "wall_shears against wall_shear at t = {}", c.t_sim);
         // The stress along the flow (+x) on both plates: the fluid drags both walls forward.
         let tx: Vec<f64> = shears.iter().map(|s| s.expect("a fit at every site").stress[0]).collect();
         let mean = tx.iter().sum::<f64>() / tx.len() as f64;
@@ -214,4 +218,9 @@ fn periodic_images_count_in_the_fit() {
     let mid = sim.wall_shear(&WallSite::new(Vector::<2>::new(0.6, 0.0), Vector::<2>::y()).unwrap(), 0.3).unwrap();
     assert!((left.stress[0] - 1.0).abs() < 1e-10, "{:?}", left.stress);
     assert_eq!(left.samples, mid.samples, "the site at the edge sees the same number of particles");
+    // The binned search of `wall_shears` reaches across the periodic boundary as well.
+    let sites = [0.0, 0.6, lx - 1e-12].map(|x| WallSite::new(Vector::<2>::new(x, 0.0), Vector::<2>::y()).unwrap());
+    let binned = sim.wall_shears(&sites, 0.3);
+    assert_eq!(binned[..2], [Some(left), Some(mid)]);
+    assert_eq!(binned[2], sim.wall_shear(&sites[2], 0.3));
 }

@@ -31,6 +31,7 @@
 
 mod checkpoint;
 mod params;
+mod point_grid;
 mod probes;
 mod rates;
 mod sampled;

@@ -29,6 +29,7 @@ use crate::error::{Result, SphError};
 use crate::kernel::Kernel;
 use crate::material::LocalFlow;
 
+use super::point_grid::PointGrid;
 use super::Simulation;
 
 /// A place on a wall where the shear stress is measured: a point of the wall surface and the
@@ -90,11 +91,23 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         if !(radius.is_finite() && radius > 0.0) {
             return None;
         }
+        self.shear_of(site, radius, self.particles.alive_indices())
+    }
+
+    /// [`Simulation::wall_shear`] from the particles `candidates` (live slots in increasing
+    /// order, a superset of the flow's particles within `radius`): the sums of the fit then add
+    /// up in slot order whichever way the candidates were found.
+    fn shear_of(
+        &self,
+        site: &WallSite<D>,
+        radius: f64,
+        candidates: impl Iterator<Item = usize>,
+    ) -> Option<WallShear<D>> {
         let p = &self.particles;
         let h_fit = radius / self.kernel.support();
         let n = site.normal;
         let mut near: Vec<(Vector<D>, f64, usize)> = Vec::new();
-        for i in p.alive_indices() {
+        for i in candidates {
             let r = self.periodic.min_image(p.pos()[i] - site.point);
             let d = r.norm();
             if d >= radius {
@@ -172,10 +185,22 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
     }
 
     /// [`Simulation::wall_shear`] at every site, in parallel (each site reads the particles
-    /// alone, so the result does not depend on the number of threads). The cost is one pass
-    /// over the particles per site.
+    /// alone, so the result does not depend on the number of threads), bitwise as one site at a
+    /// time. The flow's particles are binned once in cells of the radius, and each site reads
+    /// the cells around it: one pass over the store in all, not one per site.
     pub fn wall_shears(&self, sites: &[WallSite<D>], radius: f64) -> Vec<Option<WallShear<D>>> {
-        sites.par_iter().map(|s| self.wall_shear(s, radius)).collect()
+        if !(radius.is_finite() && radius > 0.0) {
+            return vec![None; sites.len()];
+        }
+        let p = &self.particles;
+        let grid = PointGrid::new(p.pos(), p.alive_indices().filter(|&i| self.samples_flow(i)), radius);
+        sites
+            .par_iter()
+            .map_init(Vec::new, |near, s| {
+                grid.candidates(&s.point, &self.periodic, near);
+                self.shear_of(s, radius, near.iter().map(|&i| i as usize))
+            })
+            .collect()
     }
 }
 
