@@ -5,8 +5,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use vtkio::model::{
-    Attribute, Attributes, ByteOrder, CellType, Cells, DataSet, IOBuffer, UnstructuredGridPiece, Version,
-    VertexNumbers, Vtk,
+    Attribute, Attributes, ByteOrder, CellType, Cells, DataSet, IOBuffer, PolyDataPiece, UnstructuredGridPiece,
+    Version, VertexNumbers, Vtk,
 };
 
 use crate::dim::{to_3d, Vector};
@@ -62,6 +62,53 @@ pub fn write_points_vtu<const D: usize>(
         vectors.iter().map(|(name, v)| Attribute::vectors(*name).with_data(IOBuffer::new(flat(v)))).collect();
     data.extend(scalars.iter().map(|(name, v)| Attribute::scalars(*name, 1).with_data(IOBuffer::new(v.clone()))));
     export_points(path, "sphkit points", flat(points), data)
+}
+
+/// Writes a triangulated surface with named fields to one XML `.vtp` file (VTK PolyData), for
+/// maps on a surface (the wall shear statistics of a vessel's wall) that ParaView shades over
+/// it: `vertices`, triangles as three vertex indices each, scalar fields with one value per
+/// vertex (`point_scalars`) or per triangle (`cell_scalars`), NaN where a value is missing.
+///
+/// Fails with [`SphError::Output`] naming the problem for a field of the wrong length, a
+/// triangle that names a vertex that is not there, or a file that cannot be written.
+pub fn write_surface_vtp(
+    path: &Path,
+    vertices: &[Vector<3>],
+    triangles: &[[u32; 3]],
+    point_scalars: &[(&str, Vec<f64>)],
+    cell_scalars: &[(&str, Vec<f64>)],
+) -> Result<()> {
+    let bad = |what: String| SphError::Output(format!("{}: {what}", path.display()));
+    let (n, m) = (vertices.len(), triangles.len());
+    for (fields, count, of) in [(point_scalars, n, "vertices"), (cell_scalars, m, "triangles")] {
+        if let Some((name, v)) = fields.iter().find(|(_, v)| v.len() != count) {
+            return Err(bad(format!("field {name} has {} values for {count} {of}", v.len())));
+        }
+    }
+    if let Some((t, tri)) = triangles.iter().enumerate().find(|(_, t)| t.iter().any(|&v| v as usize >= n)) {
+        return Err(bad(format!("triangle {t} names vertex {} of {n}", tri.iter().max().unwrap_or(&0))));
+    }
+    let scalars = |fields: &[(&str, Vec<f64>)]| -> Vec<Attribute> {
+        fields.iter().map(|(name, v)| Attribute::scalars(*name, 1).with_data(IOBuffer::new(v.clone()))).collect()
+    };
+    let vtk = Vtk {
+        version: Version::new((1, 0)),
+        title: "sphkit surface".into(),
+        byte_order: ByteOrder::LittleEndian,
+        file_path: None,
+        data: DataSet::inline(PolyDataPiece {
+            points: IOBuffer::new(vertices.iter().flat_map(|v| [v[0], v[1], v[2]]).collect::<Vec<f64>>()),
+            verts: None,
+            lines: None,
+            polys: Some(VertexNumbers::XML {
+                connectivity: triangles.iter().flat_map(|t| t.map(u64::from)).collect(),
+                offsets: (1..=m as u64).map(|k| 3 * k).collect(),
+            }),
+            strips: None,
+            data: Attributes { point: scalars(point_scalars), cell: scalars(cell_scalars) },
+        }),
+    };
+    vtk.export(path).map_err(|e| bad(format!("{e:?}")))
 }
 
 /// One vertex cell per point of `points` (flattened, 3 components each).

@@ -32,6 +32,90 @@ pub struct TriMesh {
     columns: HashMap<[i64; 2], Vec<u32>>,
 }
 
+/// The triangles of some patches of a [`TriMesh`] with their corners shared: a surface to put
+/// fields on (vertex and face values) and write for ParaView ([`IndexedSurface::write_vtp`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct IndexedSurface {
+    /// The corners, each once.
+    pub vertices: Vec<Vector<3>>,
+    /// Each face's corners, as indices into `vertices`.
+    pub faces: Vec<[u32; 3]>,
+    /// Each face's triangle in the mesh ([`TriMesh::triangles`]).
+    pub triangles: Vec<usize>,
+}
+
+impl IndexedSurface {
+    /// The centroid of each face.
+    pub fn centroids(&self) -> Vec<Vector<3>> {
+        self.faces.iter().map(|f| f.iter().map(|&v| self.vertices[v as usize]).sum::<Vector<3>>() / 3.0).collect()
+    }
+
+    /// Writes the surface with fields per vertex and per face to one `.vtp` file
+    /// ([`sphkit::output::write_surface_vtp`]).
+    pub fn write_vtp(
+        &self,
+        path: &Path,
+        vertex_fields: &[(&str, Vec<f64>)],
+        face_fields: &[(&str, Vec<f64>)],
+    ) -> Result<()> {
+        sphkit::output::write_surface_vtp(path, &self.vertices, &self.faces, vertex_fields, face_fields)
+    }
+}
+
+/// Values at `targets` from values at scattered `sources` (wall shear sites, say): at each
+/// target the Shepard average `Σ w_k f_k / Σ w_k` over the sources within `radius` that have a
+/// value, with the Wendland weight `w = (1 − q)⁴ (1 + 4q)`, `q = d / radius`; NaN where none is in
+/// reach (ParaView leaves it blank). Sources are binned once in cells of the radius.
+///
+/// Fails if `values` and `sources` differ in length or `radius` is not positive and finite.
+pub fn scattered_average(
+    targets: &[Vector<3>],
+    sources: &[Vector<3>],
+    values: &[Option<f64>],
+    radius: f64,
+) -> Result<Vec<f64>> {
+    if !(radius.is_finite() && radius > 0.0) {
+        return Err(SphError::param("interpolation radius", radius, "must be positive and finite"));
+    }
+    if values.len() != sources.len() {
+        return Err(SphError::param(
+            "interpolated values",
+            values.len() as f64,
+            format!("has one entry per source: {} sources", sources.len()),
+        ));
+    }
+    let cell = |x: &Vector<3>| -> [i64; 3] { std::array::from_fn(|k| (x[k] / radius).floor() as i64) };
+    let mut bins: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    for (k, x) in sources.iter().enumerate() {
+        if values[k].is_some_and(f64::is_finite) && x.iter().all(|c| c.is_finite()) {
+            bins.entry(cell(x)).or_default().push(k as u32);
+        }
+    }
+    Ok(targets
+        .iter()
+        .map(|x| {
+            let c = cell(x);
+            let (mut sw, mut sum) = (0.0, 0.0);
+            for off in 0..27 {
+                let key = [c[0] + off % 3 - 1, c[1] + (off / 3) % 3 - 1, c[2] + off / 9 - 1];
+                for &k in bins.get(&key).map_or(&[][..], |v| v.as_slice()) {
+                    let q = (sources[k as usize] - x).norm() / radius;
+                    if q < 1.0 {
+                        let w = (1.0 - q).powi(4) * (1.0 + 4.0 * q);
+                        sw += w;
+                        sum += w * values[k as usize].unwrap_or(0.0);
+                    }
+                }
+            }
+            if sw > 0.0 {
+                sum / sw
+            } else {
+                f64::NAN
+            }
+        })
+        .collect())
+}
+
 /// A flat cap (inlet or outlet) summarised as a disc.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Disc {
@@ -196,6 +280,25 @@ impl TriMesh {
             writeln!(f, "endsolid {name}").map_err(err)?;
         }
         f.flush().map_err(err)
+    }
+
+    /// The triangles of the patches for which `keep(patch)` holds, with their corners shared
+    /// (matched by their exact coordinates, as [`TriMesh::new`] matches edges).
+    pub fn indexed(&self, keep: impl Fn(usize) -> bool) -> IndexedSurface {
+        let key = |v: &Vector<3>| [(v[0] + 0.0).to_bits(), (v[1] + 0.0).to_bits(), (v[2] + 0.0).to_bits()];
+        let mut index: HashMap<[u64; 3], u32> = HashMap::new();
+        let mut surface = IndexedSurface { vertices: Vec::new(), faces: Vec::new(), triangles: Vec::new() };
+        for (t, tri) in self.triangles.iter().enumerate().filter(|(t, _)| keep(self.patch_of[*t])) {
+            let face = tri.map(|v| {
+                *index.entry(key(&v)).or_insert_with(|| {
+                    surface.vertices.push(v);
+                    (surface.vertices.len() - 1) as u32
+                })
+            });
+            surface.faces.push(face);
+            surface.triangles.push(t);
+        }
+        surface
     }
 
     /// Patch names, in order of first appearance.

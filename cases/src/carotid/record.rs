@@ -13,6 +13,7 @@ use sphkit::output::Csv;
 use sphkit::{LifeStatus, Result, Simulation, Tensor, Vector, WallShearAverage, WallSite};
 use sphkit_boundaries::profiles::Womersley;
 use sphkit_boundaries::LifecycleStats;
+use sphkit_geometry::mesh::scattered_average;
 use sphkit_kernels::QuinticSpline;
 
 use super::{Config, Geometry, BEAT, PROBE_GROUP, RHO};
@@ -314,7 +315,7 @@ impl Record {
         }
         written.push(csv.finish()?);
         if !self.sites.is_empty() && self.shear.window().is_some() {
-            written.extend(self.write_shear(out)?);
+            written.extend(self.write_shear(out, geo)?);
         }
 
         let pressure = self.apex_pressure();
@@ -385,9 +386,11 @@ impl Record {
 }
 
 impl Record {
-    /// `wall_shear.vtu` (sites with TAWSS, OSI, RRT and the mean shear vector; NaN where no fit)
-    /// and the TAWSS and OSI maps seen from −y (`tawss.png`, `osi.png`).
-    fn write_shear(&self, out: &Path) -> Result<Vec<PathBuf>> {
+    /// `wall_shear.vtu` (sites with TAWSS, OSI, RRT and the mean shear vector; NaN where no fit),
+    /// `wall_shear_surface.vtp` (the vessel's wall surface, from the STL or triangulated from the
+    /// idealised shape at one spacing, with the sites' TAWSS, OSI and RRT averaged onto its
+    /// corners and faces) and the TAWSS and OSI maps seen from −y (`tawss.png`, `osi.png`).
+    fn write_shear(&self, out: &Path, geo: &Geometry) -> Result<Vec<PathBuf>> {
         let nan = |v: Vec<Option<f64>>| -> Vec<f64> { v.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect() };
         let (tawss, osi) = (self.shear.tawss(), self.shear.osi());
         let mean: Vec<Vector<3>> =
@@ -400,7 +403,7 @@ impl Record {
             &[("tawss_Pa", nan(tawss.clone())), ("osi", nan(osi.clone())), ("rrt_per_Pa", nan(self.shear.rrt()))],
             &[("mean_wss_Pa", mean)],
         )?;
-        let mut written = vec![vtu];
+        let mut written = vec![vtu, self.write_shear_surface(out, geo, &points)?];
         let (lo, hi) = points
             .iter()
             .fold((Vector::<3>::repeat(f64::INFINITY), Vector::<3>::repeat(f64::NEG_INFINITY)), |(lo, hi), x| {
@@ -435,6 +438,38 @@ impl Record {
             written.push(path);
         }
         Ok(written)
+    }
+}
+
+impl Record {
+    /// The wall shear statistics on the vessel's wall surface: `wall_shear_surface.vtp`.
+    fn write_shear_surface(&self, out: &Path, geo: &Geometry, points: &[Vector<3>]) -> Result<PathBuf> {
+        let (surface, kind) = match &geo.mesh {
+            Some(mesh) => (mesh.indexed(|k| geo.mesh_walls[k]), "the STL's wall patches"),
+            None => {
+                let mesh = geo.to_mesh(self.dx)?;
+                let wall = mesh.patch_index("wall");
+                (mesh.indexed(|k| Some(k) == wall), "the idealised wall, triangulated at one spacing")
+            }
+        };
+        // Sites lie about a spacing apart on the wall: two spacings reach a few of them from
+        // every corner and face.
+        let reach = 2.0 * self.dx;
+        let centroids = surface.centroids();
+        let stats = [("tawss_Pa", self.shear.tawss()), ("osi", self.shear.osi()), ("rrt_per_Pa", self.shear.rrt())];
+        let (mut at_vertices, mut at_faces) = (Vec::new(), Vec::new());
+        for (name, values) in &stats {
+            at_vertices.push((*name, scattered_average(&surface.vertices, points, values, reach)?));
+            at_faces.push((*name, scattered_average(&centroids, points, values, reach)?));
+        }
+        let path = out.join("wall_shear_surface.vtp");
+        surface.write_vtp(&path, &at_vertices, &at_faces)?;
+        let blank = at_faces[0].1.iter().filter(|v| v.is_nan()).count();
+        println!(
+            "  wall shear on the surface: {} triangles of {kind}, {blank} without a site within {reach:.2} mm",
+            surface.faces.len()
+        );
+        Ok(path)
     }
 }
 
