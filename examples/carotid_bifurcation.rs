@@ -7,7 +7,9 @@
 //! then three heartbeats of 0.8 s (`--beats`) are recorded every 0.02 s; the last is reported:
 //! velocity magnitude on the mid-plane at systole (paper Fig. 20), pressure at the bifurcation apex over the beat (Fig. 25), flow rate
 //! through each outlet, the ICA:ECA split, and the blood pressure beside five wall probes
-//! (apex, CCA, bulb, ICA, ECA). Walls are rigid, three layers of dummy particles, by default;
+//! (apex, CCA, bulb, ICA, ECA), and the wall shear's TAWSS, OSI and residence time over the
+//! beat at sites on the wall (`wall_shear.vtu`) and on the wall's surface mesh
+//! (`wall_shear_surface.vtp`; `tawss.png` and `osi.png` draw it). Walls are rigid, three layers of dummy particles, by default;
 //! `--wall-layers 1` gives the paper's single fixed layer; `--elastic-wall` adds a free particle
 //! of the wall material at each probe and reports its displacement and stress (the wall's P-wave
 //! speed cuts the time step 16-fold). Pressures are relative to the outlets', which are at 0 Pa;

@@ -214,6 +214,35 @@ pub fn scatter(
     root.present().map_err(err)
 }
 
+/// Filled polygons (a surface's triangles, projected and drawn in the order given, so that the
+/// last drawn lie on top) in data units, equal axis scales, `width` pixels wide, with the
+/// frame's colour bar.
+pub fn polygons(
+    path: &Path,
+    caption: &str,
+    frame: &Frame<'_>,
+    polygons: &[(Vec<(f64, f64)>, RGBColor)],
+    x: (f64, f64),
+    y: (f64, f64),
+    width: u32,
+) -> sphkit::Result<()> {
+    let text = font_available();
+    let bar = if text { frame.bar } else { None };
+    let bar_width = if bar.is_some() { BAR_WIDTH } else { 0 };
+    let aspect = (y.1 - y.0) / (x.1 - x.0);
+    let height =
+        ((width as f64 * aspect) as u32 + if text { 110 } else { 20 }).max(if bar.is_some() { 260 } else { 120 });
+    let root = BitMapBackend::new(path, (width + bar_width, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (main, side) = root.split_horizontally(width);
+    let mut chart = framed_chart(&main, caption, frame, x, y, text)?;
+    chart.draw_series(polygons.iter().map(|(pts, c)| Polygon::new(pts.clone(), c.filled()))).map_err(err)?;
+    if let Some(bar) = &bar {
+        draw_bar(&side, bar)?;
+    }
+    root.present().map_err(err)
+}
+
 /// An arrow: tail and vector, in data units.
 pub type Arrow = ((f64, f64), (f64, f64));
 

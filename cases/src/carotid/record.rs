@@ -13,7 +13,7 @@ use sphkit::output::Csv;
 use sphkit::{LifeStatus, Result, Simulation, Tensor, Vector, WallShearAverage, WallSite};
 use sphkit_boundaries::profiles::Womersley;
 use sphkit_boundaries::LifecycleStats;
-use sphkit_geometry::mesh::scattered_average;
+use sphkit_geometry::mesh::{scattered_average, IndexedSurface};
 use sphkit_kernels::QuinticSpline;
 
 use super::{Config, Geometry, BEAT, PROBE_GROUP, RHO};
@@ -403,37 +403,49 @@ impl Record {
             &[("tawss_Pa", nan(tawss.clone())), ("osi", nan(osi.clone())), ("rrt_per_Pa", nan(self.shear.rrt()))],
             &[("mean_wss_Pa", mean)],
         )?;
-        let mut written = vec![vtu, self.write_shear_surface(out, geo, &points)?];
+        let (surface_file, surface, faces) = self.write_shear_surface(out, geo, &points)?;
+        let mut written = vec![vtu, surface_file];
         let (lo, hi) = points
             .iter()
             .fold((Vector::<3>::repeat(f64::INFINITY), Vector::<3>::repeat(f64::NEG_INFINITY)), |(lo, hi), x| {
                 (lo.inf(x), hi.sup(x))
             });
         let (w0, w1) = self.shear.window().unwrap_or((0.0, 0.0));
-        for (file, label, values) in [("tawss.png", "TAWSS (Pa)", &tawss), ("osi.png", "OSI", &osi)] {
-            // The colour scale ends at the 95th percentile: a few sites by the outlets' killers,
-            // where the fit reaches dying particles, would otherwise wash out the rest.
+        let corners = |f: &[u32; 3]| f.map(|v| surface.vertices[v as usize]);
+        // Far side first, so that the near wall (small y) is drawn on top.
+        let mut order: Vec<usize> = (0..surface.faces.len()).collect();
+        let depth = |k: usize| corners(&surface.faces[k]).iter().map(|v| v[1]).sum::<f64>();
+        order.sort_by(|&a, &b| depth(b).total_cmp(&depth(a)));
+        for (file, label, values, at_faces) in
+            [("tawss.png", "TAWSS (Pa)", &tawss, &faces[0]), ("osi.png", "OSI", &osi, &faces[1])]
+        {
+            // The colour scale ends at the 95th percentile of the sites: a few by the outlets'
+            // killers, where the fit reaches dying particles, would otherwise wash out the rest.
             let mut sorted: Vec<f64> = values.iter().flatten().copied().collect();
             sorted.sort_by(f64::total_cmp);
             let top = sorted.get((0.95 * sorted.len() as f64) as usize).copied().unwrap_or(0.0).max(1e-12);
-            // Far side first, so that the near wall (small y) is drawn on top.
-            let mut order: Vec<usize> = (0..points.len()).filter(|&k| values[k].is_some()).collect();
-            order.sort_by(|&a, &b| points[b][1].total_cmp(&points[a][1]));
-            let pts: Vec<(f64, f64, RGBColor)> = order
+            let polys: Vec<(Vec<(f64, f64)>, RGBColor)> = order
                 .iter()
-                .map(|&k| (points[k][0], points[k][2], figures::ramp(2.0 * values[k].unwrap() / top - 1.0)))
+                .map(|&k| {
+                    let c = corners(&surface.faces[k]);
+                    // Shaded by how squarely the face looks at the viewer, so the shape reads.
+                    let n = (c[1] - c[0]).cross(&(c[2] - c[0]));
+                    let light = 0.55 + 0.45 * (n[1] / n.norm().max(1e-300)).abs();
+                    let v = at_faces[k];
+                    let base = if v.is_nan() { RGBColor(200, 200, 200) } else { figures::ramp(2.0 * v / top - 1.0) };
+                    let dim = |x: u8| (x as f64 * light) as u8;
+                    (c.iter().map(|v| (v[0], v[2])).collect(), RGBColor(dim(base.0), dim(base.1), dim(base.2)))
+                })
                 .collect();
             let path = out.join(file);
-            figures::scatter(
+            figures::polygons(
                 &path,
-                &format!("{label} on the wall over t = {w0:.2}–{w1:.2} s, seen from −y"),
+                &format!("{label} on the wall over t = {w0:.2}–{w1:.2} s, seen from −y (grey: no site)"),
                 &figures::Frame::axes("x (mm)", "z (mm)").with_bar(label, 0.0, top),
-                &pts,
+                &polys,
                 (lo[0] - 1.0, hi[0] + 1.0),
                 (lo[2] - 1.0, hi[2] + 1.0),
-                (900, 0),
-                &[],
-                3,
+                900,
             )?;
             written.push(path);
         }
@@ -443,7 +455,13 @@ impl Record {
 
 impl Record {
     /// The wall shear statistics on the vessel's wall surface: `wall_shear_surface.vtp`.
-    fn write_shear_surface(&self, out: &Path, geo: &Geometry, points: &[Vector<3>]) -> Result<PathBuf> {
+    /// Returns the file, the surface and the TAWSS and OSI on its faces.
+    fn write_shear_surface(
+        &self,
+        out: &Path,
+        geo: &Geometry,
+        points: &[Vector<3>],
+    ) -> Result<(PathBuf, IndexedSurface, [Vec<f64>; 2])> {
         let (surface, kind) = match &geo.mesh {
             Some(mesh) => (mesh.indexed(|k| geo.mesh_walls[k]), "the STL's wall patches"),
             None => {
@@ -469,7 +487,8 @@ impl Record {
             "  wall shear on the surface: {} triangles of {kind}, {blank} without a site within {reach:.2} mm",
             surface.faces.len()
         );
-        Ok(path)
+        let faces = [at_faces[0].1.clone(), at_faces[1].1.clone()];
+        Ok((path, surface, faces))
     }
 }
 
