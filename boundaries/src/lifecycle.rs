@@ -2,6 +2,8 @@
 
 use std::sync::{Arc, Mutex};
 
+use rayon::prelude::*;
+
 use sphkit::{Boundary, LifeStatus, NeighbourList, ParticleInit, Particles, Result, SphError, StepContext, Vector};
 
 use crate::outlet_pressure::{FixedPressure, OutletPressure};
@@ -56,6 +58,21 @@ pub struct LifecycleStats {
     pub inlets: Vec<FlowCounter>,
     /// Per outlet, in the order added: deaths and mass out.
     pub outlets: Vec<FlowCounter>,
+}
+
+/// What [`Lifecycle`] does with one particle in a step (see `Lifecycle::fate`).
+#[derive(Debug, Clone, Copy)]
+enum Fate {
+    /// A new-born out of its mothers' reach: copied back to its initial position.
+    Copy,
+    /// An adult that flowed back through inlet `k`: deleted.
+    Backflow(usize),
+    /// An adult in contact with the killers of outlet `o`: starts dying.
+    Dying(usize),
+    /// An adult in the band before outlet `o`'s killers, this far across it.
+    Band(usize, f64),
+    /// A dying particle out of its outlet's killers' reach: deleted.
+    Death(usize),
 }
 
 /// One inlet: the mothers and new-borns that carry its group tag.
@@ -370,38 +387,81 @@ impl<const D: usize> Lifecycle<D> {
 }
 
 impl<const D: usize> Lifecycle<D> {
-    /// The outlet whose killers adult `i` is approaching and how far across the band before
-    /// them it is: `w = 1 − s²(3 − 2s)`, `s = (d − r_k) / (support · h_i − r_k)` for `d` the
-    /// distance to the nearest killer and `r_k` that killer's contact radius, so `w` rises
-    /// smoothly from 0 where the killer comes into the adult's support to 1 where the adult
-    /// turns dying.
-    ///
-    /// Counting the volume only when particles turn dying feeds the outlet's pressure model in
-    /// lumps of a row each (the Windkessel channel's pressure rippled by 5 % of its peak with a
-    /// 0.1 flow filter); counting what enters the band as well spreads each particle over the
-    /// time it takes to cross it, two to three spacings, and the rows then arrive as a nearly
-    /// steady flow (the same channel: within 1.8 % with a filter of 0.03).
-    fn band_weight(
+    /// What the lifecycle does with live particle `i` this step, from its neighbours: a new-born
+    /// out of every mother's reach is copied back; an adult behind an inlet flowed back through
+    /// it, one in a killer's reach starts dying, one approaching killers counts in their
+    /// outflow band ([`Lifecycle::killers`]); a dying particle out of every killer's reach is
+    /// deleted.
+    fn fate(
         &self,
         p: &Particles<D>,
         nl: &NeighbourList,
         support: f64,
         periodic: &sphkit::PeriodicBox<D>,
         i: usize,
-    ) -> Option<(usize, f64)> {
+    ) -> Option<Fate> {
+        match p.status()[i] {
+            LifeStatus::NewBorn => (self.inlet_index(p.group()[i]).is_some()
+                && contact(p, nl, support, periodic, i, LifeStatus::Mother).is_none())
+            .then_some(Fate::Copy),
+            LifeStatus::Adult => {
+                if let Some(k) = self.behind_inlet(p, nl, periodic, i) {
+                    return Some(Fate::Backflow(k));
+                }
+                match self.killers(p, nl, support, periodic, i)? {
+                    Ok(k) => self.outlet_index(p.group()[k]).map(Fate::Dying),
+                    Err((o, w)) => Some(Fate::Band(o, w)),
+                }
+            }
+            LifeStatus::Dying => {
+                let o = self.outlet_index(p.group()[i])?;
+                // The paper's reach is the killer's own support; a full buffer's, the dying
+                // particle's.
+                let full = self.outlets[o].1.full_buffer;
+                let reach = |j: usize| support * p.h()[if full { i } else { j }];
+                within(p, nl, periodic, i, LifeStatus::Killer, reach).is_none().then_some(Fate::Death(o))
+            }
+            _ => None,
+        }
+    }
+
+    /// The killers near adult `i`, in one pass over its neighbours: `Ok(k)` for the first killer
+    /// `k` within its own support radius (the paper's contact: `i` starts dying), else
+    /// `Err((outlet, w))` for the outlet whose killers `i` is approaching and how far across the
+    /// band before them it is, `w = 1 − s²(3 − 2s)`, `s = (d − r_k) / (support · h_i − r_k)` for
+    /// `d` the distance to the nearest killer (the first of equals) and `r_k` that killer's
+    /// contact radius, so `w` rises smoothly from 0 where the killer comes into the adult's
+    /// support to 1 where the adult turns dying; `None` with no killer among its neighbours.
+    ///
+    /// Counting the volume only when particles turn dying feeds the outlet's pressure model in
+    /// lumps of a row each (the Windkessel channel's pressure rippled by 5 % of its peak with a
+    /// 0.1 flow filter); counting what enters the band as well spreads each particle over the
+    /// time it takes to cross it, two to three spacings, and the rows then arrive as a nearly
+    /// steady flow (the same channel: within 1.8 % with a filter of 0.03).
+    fn killers(
+        &self,
+        p: &Particles<D>,
+        nl: &NeighbourList,
+        support: f64,
+        periodic: &sphkit::PeriodicBox<D>,
+        i: usize,
+    ) -> Option<std::result::Result<usize, (usize, f64)>> {
         let (pos, h, status) = (p.pos(), p.h(), p.status());
-        let (k, s) = nl
-            .of(i)
-            .map(|j| j as usize)
-            .filter(|&j| status[j] == LifeStatus::Killer)
-            .map(|j| {
-                let (d, rk) = (periodic.min_image(pos[i] - pos[j]).norm(), support * h[j]);
-                (j, (d - rk) / (support * h[i] - rk))
-            })
-            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let mut nearest: Option<(usize, f64)> = None;
+        for j in nl.of(i).map(|j| j as usize).filter(|&j| status[j] == LifeStatus::Killer) {
+            let (d2, rk) = (periodic.min_image(pos[i] - pos[j]).norm_squared(), support * h[j]);
+            if d2 < rk * rk {
+                return Some(Ok(j));
+            }
+            let s = (d2.sqrt() - rk) / (support * h[i] - rk);
+            if nearest.is_none_or(|(_, best)| s.total_cmp(&best).is_lt()) {
+                nearest = Some((j, s));
+            }
+        }
+        let (k, s) = nearest?;
         let o = self.outlet_index(p.group()[k])?;
         let s = s.clamp(0.0, 1.0);
-        Some((o, 1.0 - s * s * (3.0 - 2.0 * s)))
+        Some(Err((o, 1.0 - s * s * (3.0 - 2.0 * s))))
     }
 
     /// The velocity each dying particle of an outlet [`Outlet::moving_with_the_fluid`] moves with
@@ -609,37 +669,20 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         self.dying.clear();
         self.deaths.clear();
         self.backflow.clear();
-        for i in p.alive_indices() {
-            match p.status()[i] {
-                LifeStatus::NewBorn
-                    if self.inlet_index(p.group()[i]).is_some()
-                        && contact(p, nl, ctx.support, ctx.periodic, i, LifeStatus::Mother).is_none() =>
-                {
-                    self.copies.push(i);
-                }
-                LifeStatus::Adult => {
-                    if let Some(k) = self.behind_inlet(p, nl, ctx.periodic, i) {
-                        self.backflow.push((i, k));
-                    } else if let Some(k) = contact(p, nl, ctx.support, ctx.periodic, i, LifeStatus::Killer) {
-                        if let Some(o) = self.outlet_index(p.group()[k]) {
-                            self.dying.push((i, o));
-                        }
-                    } else if let Some((o, w)) = self.band_weight(p, nl, ctx.support, ctx.periodic, i) {
-                        self.band[o] += w * p.mass()[i] / p.rho()[i];
-                    }
-                }
-                LifeStatus::Dying => {
-                    if let Some(o) = self.outlet_index(p.group()[i]) {
-                        // The paper's reach is the killer's own support; a full buffer's, the
-                        // dying particle's.
-                        let full = self.outlets[o].1.full_buffer;
-                        let reach = |j: usize| ctx.support * p.h()[if full { i } else { j }];
-                        if within(p, nl, ctx.periodic, i, LifeStatus::Killer, reach).is_none() {
-                            self.deaths.push((i, o));
-                        }
-                    }
-                }
-                _ => {}
+        // Each live particle's fate read from its neighbours, in parallel and in slot order; then
+        // applied in that order, so that the band's sums add up as one thread would.
+        let fates: Vec<(usize, Fate)> = (0..p.len())
+            .into_par_iter()
+            .filter(|&i| p.alive()[i])
+            .filter_map(|i| self.fate(p, nl, ctx.support, ctx.periodic, i).map(|f| (i, f)))
+            .collect();
+        for (i, fate) in fates {
+            match fate {
+                Fate::Copy => self.copies.push(i),
+                Fate::Backflow(k) => self.backflow.push((i, k)),
+                Fate::Dying(o) => self.dying.push((i, o)),
+                Fate::Band(o, w) => self.band[o] += w * p.mass()[i] / p.rho()[i],
+                Fate::Death(o) => self.deaths.push((i, o)),
             }
         }
         self.follow_the_fluid(p, nl, ctx.support, ctx.periodic);
