@@ -241,7 +241,7 @@ pub struct Lifecycle<const D: usize> {
     /// The dying particles' velocities taken from the fluid in the step (scratch).
     dying_velocity: Vec<(usize, Vector<D>)>,
     /// Per outlet, the adults' volume in the band before its killers, each weighted by how far
-    /// across the band it is (see [`Lifecycle::band_weight`]); in the last step and this one.
+    /// across the band it is (see [`Lifecycle::killers`]); in the last step and this one.
     band: Vec<f64>,
     band_last: Option<Vec<f64>>,
 }
