@@ -75,6 +75,16 @@ enum Fate {
     Death(usize),
 }
 
+/// What a particle's fate is read from: the store, the neighbour table, the kernel's support
+/// and the periodic box of the step.
+#[derive(Clone, Copy)]
+struct Scan<'a, const D: usize> {
+    p: &'a Particles<D>,
+    nl: &'a NeighbourList,
+    support: f64,
+    periodic: &'a sphkit::PeriodicBox<D>,
+}
+
 /// One inlet: the mothers and new-borns that carry its group tag.
 pub struct Inlet<const D: usize> {
     /// Name for messages and CSV headers.
@@ -392,14 +402,8 @@ impl<const D: usize> Lifecycle<D> {
     /// it, one in a killer's reach starts dying, one approaching killers counts in their
     /// outflow band ([`Lifecycle::killers`]); a dying particle out of every killer's reach is
     /// deleted.
-    fn fate(
-        &self,
-        p: &Particles<D>,
-        nl: &NeighbourList,
-        support: f64,
-        periodic: &sphkit::PeriodicBox<D>,
-        i: usize,
-    ) -> Option<Fate> {
+    fn fate(&self, scan: Scan<'_, D>, i: usize) -> Option<Fate> {
+        let Scan { p, nl, support, periodic } = scan;
         match p.status()[i] {
             LifeStatus::NewBorn => (self.inlet_index(p.group()[i]).is_some()
                 && contact(p, nl, support, periodic, i, LifeStatus::Mother).is_none())
@@ -408,7 +412,7 @@ impl<const D: usize> Lifecycle<D> {
                 if let Some(k) = self.behind_inlet(p, nl, periodic, i) {
                     return Some(Fate::Backflow(k));
                 }
-                match self.killers(p, nl, support, periodic, i)? {
+                match self.killers(scan, i)? {
                     Ok(k) => self.outlet_index(p.group()[k]).map(Fate::Dying),
                     Err((o, w)) => Some(Fate::Band(o, w)),
                 }
@@ -438,14 +442,8 @@ impl<const D: usize> Lifecycle<D> {
     /// 0.1 flow filter); counting what enters the band as well spreads each particle over the
     /// time it takes to cross it, two to three spacings, and the rows then arrive as a nearly
     /// steady flow (the same channel: within 1.8 % with a filter of 0.03).
-    fn killers(
-        &self,
-        p: &Particles<D>,
-        nl: &NeighbourList,
-        support: f64,
-        periodic: &sphkit::PeriodicBox<D>,
-        i: usize,
-    ) -> Option<std::result::Result<usize, (usize, f64)>> {
+    fn killers(&self, scan: Scan<'_, D>, i: usize) -> Option<std::result::Result<usize, (usize, f64)>> {
+        let Scan { p, nl, support, periodic } = scan;
         let (pos, h, status) = (p.pos(), p.h(), p.status());
         let mut nearest: Option<(usize, f64)> = None;
         for j in nl.of(i).map(|j| j as usize).filter(|&j| status[j] == LifeStatus::Killer) {
@@ -674,7 +672,7 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         let fates: Vec<(usize, Fate)> = (0..p.len())
             .into_par_iter()
             .filter(|&i| p.alive()[i])
-            .filter_map(|i| self.fate(p, nl, ctx.support, ctx.periodic, i).map(|f| (i, f)))
+            .filter_map(|i| self.fate(Scan { p, nl, support: ctx.support, periodic: ctx.periodic }, i).map(|f| (i, f)))
             .collect();
         for (i, fate) in fates {
             match fate {
