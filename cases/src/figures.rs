@@ -146,13 +146,7 @@ fn framed_chart<'a, 'b>(
     x: (f64, f64),
     y: (f64, f64),
     text: bool,
-) -> sphkit::Result<
-    ChartContext<
-        'a,
-        BitMapBackend<'b>,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
-> {
+) -> sphkit::Result<ChartContext<'a, BitMapBackend<'b>, Coords>> {
     let mut b = ChartBuilder::on(area);
     b.margin(10);
     if text {
@@ -163,6 +157,58 @@ fn framed_chart<'a, 'b>(
         chart.configure_mesh().disable_mesh().x_desc(frame.x).y_desc(frame.y).draw().map_err(err)?;
     }
     Ok(chart)
+}
+
+/// The coordinates of a framed chart.
+type Coords = Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>;
+
+/// A picture's areas: the whole image, the chart's part and the colour bar's, and whether text
+/// can be drawn.
+type Areas<'p> = (
+    DrawingArea<BitMapBackend<'p>, plotters::coord::Shift>,
+    DrawingArea<BitMapBackend<'p>, plotters::coord::Shift>,
+    DrawingArea<BitMapBackend<'p>, plotters::coord::Shift>,
+    bool,
+);
+
+/// A white picture of `size` (`size.1 = 0`: equal axis scales) with room for the frame's colour
+/// bar where text can be drawn; the caller draws the chart on the second area and ends with
+/// [`finish`].
+fn canvas<'p>(
+    path: &'p Path,
+    frame: &Frame<'_>,
+    x: (f64, f64),
+    y: (f64, f64),
+    size: (u32, u32),
+) -> sphkit::Result<Areas<'p>> {
+    let text = font_available();
+    let bar = text && frame.bar.is_some();
+    let bar_width = if bar { BAR_WIDTH } else { 0 };
+    // Height 0: equal axis scales (particle pictures); otherwise as given (x–t diagrams).
+    let (width, height) = size;
+    let height = if height > 0 {
+        height
+    } else {
+        let aspect = (y.1 - y.0) / (x.1 - x.0);
+        ((width as f64 * aspect) as u32 + if text { 110 } else { 20 }).max(if bar { 260 } else { 120 })
+    };
+    let root = BitMapBackend::new(path, (width + bar_width, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (main, side) = root.split_horizontally(width);
+    Ok((root, main, side, text))
+}
+
+/// Draws the frame's colour bar (where text can be drawn) and writes the picture.
+fn finish(
+    root: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    side: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    frame: &Frame<'_>,
+    text: bool,
+) -> sphkit::Result<()> {
+    if let (true, Some(bar)) = (text, &frame.bar) {
+        draw_bar(side, bar)?;
+    }
+    root.present().map_err(err)
 }
 
 /// A scatter plot of coloured points (particles) with a caption, labelled axes, a legend and,
@@ -179,20 +225,7 @@ pub fn scatter(
     legend: &[(&str, RGBColor)],
     marker: u32,
 ) -> sphkit::Result<()> {
-    let text = font_available();
-    let bar = if text { frame.bar } else { None };
-    let bar_width = if bar.is_some() { BAR_WIDTH } else { 0 };
-    // Height 0: equal axis scales (particle pictures); otherwise as given (x–t diagrams).
-    let (width, height) = size;
-    let height = if height > 0 {
-        height
-    } else {
-        let aspect = (y.1 - y.0) / (x.1 - x.0);
-        ((width as f64 * aspect) as u32 + if text { 110 } else { 20 }).max(if bar.is_some() { 260 } else { 120 })
-    };
-    let root = BitMapBackend::new(path, (width + bar_width, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let (main, side) = root.split_horizontally(width);
+    let (root, main, side, text) = canvas(path, frame, x, y, size)?;
     let mut chart = framed_chart(&main, caption, frame, x, y, text)?;
     chart.draw_series(points.iter().map(|&(px, py, c)| Circle::new((px, py), marker, c.filled()))).map_err(err)?;
     if text {
@@ -208,10 +241,7 @@ pub fn scatter(
             chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
         }
     }
-    if let Some(bar) = &bar {
-        draw_bar(&side, bar)?;
-    }
-    root.present().map_err(err)
+    finish(&root, &side, frame, text)
 }
 
 /// Filled polygons (a surface's triangles, projected and drawn in the order given, so that the
@@ -226,21 +256,10 @@ pub fn polygons(
     y: (f64, f64),
     width: u32,
 ) -> sphkit::Result<()> {
-    let text = font_available();
-    let bar = if text { frame.bar } else { None };
-    let bar_width = if bar.is_some() { BAR_WIDTH } else { 0 };
-    let aspect = (y.1 - y.0) / (x.1 - x.0);
-    let height =
-        ((width as f64 * aspect) as u32 + if text { 110 } else { 20 }).max(if bar.is_some() { 260 } else { 120 });
-    let root = BitMapBackend::new(path, (width + bar_width, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let (main, side) = root.split_horizontally(width);
+    let (root, main, side, text) = canvas(path, frame, x, y, (width, 0))?;
     let mut chart = framed_chart(&main, caption, frame, x, y, text)?;
     chart.draw_series(polygons.iter().map(|(pts, c)| Polygon::new(pts.clone(), c.filled()))).map_err(err)?;
-    if let Some(bar) = &bar {
-        draw_bar(&side, bar)?;
-    }
-    root.present().map_err(err)
+    finish(&root, &side, frame, text)
 }
 
 /// An arrow: tail and vector, in data units.
