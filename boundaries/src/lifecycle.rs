@@ -4,7 +4,9 @@ use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
 
-use sphkit::{Boundary, LifeStatus, NeighbourList, ParticleInit, Particles, Result, SphError, StepContext, Vector};
+use sphkit::{
+    Boundary, LifeStatus, Material, NeighbourList, ParticleInit, Particles, Result, SphError, StepContext, Vector,
+};
 
 use crate::outlet_pressure::{FixedPressure, OutletPressure};
 use crate::profiles::VelocityFn;
@@ -22,10 +24,11 @@ pub struct FlowCounter {
     pub total_mass: f64,
     /// Particles that started dying at this outlet since the start (outlets only).
     pub total_dying: usize,
-    /// Adults that flowed back through this inlet and were deleted since the start (inlets
-    /// only; see [`Lifecycle`]).
+    /// Fluid that flowed back through this boundary since the start: at an inlet, the adults
+    /// deleted behind it (see [`Lifecycle`]); at a reversible outlet ([`Outlet::reversible`]),
+    /// the dying particles started at the far side of its zone as fluid came back in.
     pub backflow_count: usize,
-    /// Mass of those adults.
+    /// Mass of those particles.
     pub backflow_mass: f64,
 }
 
@@ -38,7 +41,8 @@ impl FlowCounter {
     }
 
     /// Mass through since the start, net of what flowed back: for an inlet, births less
-    /// backflow; for an outlet, the same as `total_mass`.
+    /// backflow; for an outlet, deletions less the particles its zone started as fluid came
+    /// back in (the same as `total_mass` unless it is reversible).
     pub fn net_mass(&self) -> f64 {
         self.total_mass - self.backflow_mass
     }
@@ -71,8 +75,40 @@ enum Fate {
     Dying(usize),
     /// An adult in the band before outlet `o`'s killers, this far across it.
     Band(usize, f64),
-    /// A dying particle out of its outlet's killers' reach: deleted.
+    /// A dying particle out of its outlet's killers' reach, or past a reversible outlet's zone:
+    /// deleted.
     Death(usize),
+    /// A dying particle carried back inside reversible outlet `o`: an adult again.
+    Revive(usize),
+}
+
+/// The buffer zone of a reversible outlet ([`Outlet::reversible`]): the killers' centroid, the
+/// unit outward direction and the killers' largest contact radius.
+#[derive(Debug, Clone, Copy)]
+struct Zone<const D: usize> {
+    centre: Vector<D>,
+    outward: Vector<D>,
+    reach: f64,
+}
+
+impl<const D: usize> Zone<D> {
+    /// How far `x` lies along the outward direction from the killers' centroid.
+    fn depth(&self, periodic: &sphkit::PeriodicBox<D>, x: &Vector<D>) -> f64 {
+        periodic.min_image(x - self.centre).dot(&self.outward)
+    }
+}
+
+/// The thickness of a reversible outlet's zone for particle `i`: whole spacings `(m/ρ0)^{1/D}`
+/// of it that cover its kernel support.
+fn zone_thickness<const D: usize>(p: &Particles<D>, materials: &[Box<dyn Material<D>>], support: f64, i: usize) -> f64 {
+    let dx = spacing(p, materials, i);
+    (support * p.h()[i] / dx - 1e-9).ceil().max(1.0) * dx
+}
+
+/// Particle `i`'s spacing `(m/ρ0)^{1/D}` (its density where its material is unknown).
+fn spacing<const D: usize>(p: &Particles<D>, materials: &[Box<dyn Material<D>>], i: usize) -> f64 {
+    let rho0 = materials.get(p.material()[i]).map_or(p.rho()[i], |m| m.rest_density());
+    (p.mass()[i] / rho0).powf(1.0 / D as f64)
 }
 
 /// What a particle's fate is read from: the store, the neighbour table, the kernel's support
@@ -83,6 +119,7 @@ struct Scan<'a, const D: usize> {
     nl: &'a NeighbourList,
     support: f64,
     periodic: &'a sphkit::PeriodicBox<D>,
+    materials: &'a [Box<dyn Material<D>>],
 }
 
 /// One inlet: the mothers and new-borns that carry its group tag.
@@ -110,6 +147,9 @@ pub struct Outlet {
     /// Whether its dying particles are kept until a whole kernel support past every killer
     /// rather than until they leave the killers' contact: see [`Outlet::with_full_buffer`].
     pub full_buffer: bool,
+    /// The outward direction of an outlet through which fluid may flow back in, as many
+    /// components as the simulation has dimensions: see [`Outlet::reversible`].
+    pub outward: Option<Vec<f64>>,
 }
 
 impl<const D: usize> Inlet<D> {
@@ -136,7 +176,13 @@ impl<const D: usize> Inlet<D> {
 impl Outlet {
     /// An outlet with zero pressure.
     pub fn new(name: &str) -> Self {
-        Self { name: name.into(), pressure: Box::new(FixedPressure(0.0)), follows_fluid: false, full_buffer: false }
+        Self {
+            name: name.into(),
+            pressure: Box::new(FixedPressure(0.0)),
+            follows_fluid: false,
+            full_buffer: false,
+            outward: None,
+        }
     }
 
     /// Prescribes a constant pressure to the dying particles.
@@ -201,6 +247,36 @@ impl Outlet {
         self
     }
 
+    /// Lets fluid flow back in through this outlet when the flow reverses; `outward` is the
+    /// direction its buffer of dying particles extends in past the killers (the way the fluid
+    /// leaves). The paper's outlet only deletes; this one keeps a buffer zone of dying particles
+    /// (moving with the fluid, as [`Outlet::moving_with_the_fluid`], and a kernel support deep,
+    /// as [`Outlet::with_full_buffer`]) which the fluid can draw from:
+    ///
+    /// * the zone runs from the killers' contact on the inside (`s = −r_k`, for `s` the distance
+    ///   along `outward` from the killers' centroid and `r_k` their contact radius) to
+    ///   `s = −r_k + T`, `T = ⌈support · h / Δx⌉ Δx` (`Δx = (m/ρ0)^{1/D}` of the particle), so
+    ///   that an adult in contact with the killers has its whole support filled;
+    /// * a dying particle past the zone's far side is deleted (not when it leaves the killers'
+    ///   contact);
+    /// * a dying particle that the fluid carries back inside, across the zone's inner side (`s < −r_k`),
+    ///   becomes an adult again, and a copy of it (same mass, density and velocity; dying) starts
+    ///   `T` further out, at the far side of the zone, so that the zone keeps its particles;
+    ///   rows that enter one spacing apart leave copies one spacing apart, as a zone of whole
+    ///   spacings repeats the lattice of the flow through it;
+    /// * the copies are counted in the outlet's [`FlowCounter::backflow_mass`], and the volume
+    ///   that re-enters is taken off the flow the outlet's pressure model sees.
+    ///
+    /// A direction is the one thing this needs that the paper's one-way outlet does not: where
+    /// outside is, to place the copies. A buffer that has emptied (the flow reversed before any
+    /// fluid reached the outlet) has nothing to draw from.
+    pub fn reversible<const D: usize>(mut self, outward: Vector<D>) -> Self {
+        self.outward = Some(outward.iter().copied().collect());
+        self.follows_fluid = true;
+        self.full_buffer = true;
+        self
+    }
+
     /// Sets the pressure by a model that may respond to the outlet's flow, e.g. a
     /// [`crate::Windkessel`]; see [`OutletPressure`].
     pub fn with_model(mut self, model: impl OutletPressure + 'static) -> Self {
@@ -221,6 +297,14 @@ impl Outlet {
 ///   [`Outlet::moving_with_the_fluid`], with the fluid behind it);
 /// * a dying particle no longer in contact with any killer is deleted (at an outlet
 ///   [`Outlet::with_full_buffer`], once no killer is within its own support radius);
+/// * at a [reversible](Outlet::reversible) outlet the fluid may also come back in: its dying
+///   particles fill a zone a kernel support deep past the killers and move with the fluid; one
+///   past the zone's far side is deleted, one that the fluid carries back across its inner side (a
+///   contact radius inside the killers) becomes an adult again and leaves a dying copy at the
+///   zone's far side.
+///   The paper's rules are one-way (an inlet only creates, an outlet only deletes, and neither
+///   needs to know which side is outside); a boundary that does both needs one direction, the
+///   way out, to know where the fluid that comes back in is drawn from;
 /// * an adult that has drifted back across the inlet, i.e. is nearer to one of its mothers than
 ///   to the initial position of any of its new-borns (the inlet's surface lies between the two),
 ///   has flowed out through the inlet: it is deleted and counted in the inlet's
@@ -254,6 +338,10 @@ pub struct Lifecycle<const D: usize> {
     /// across the band it is (see [`Lifecycle::killers`]); in the last step and this one.
     band: Vec<f64>,
     band_last: Option<Vec<f64>>,
+    /// Dying particles carried back inside a reversible outlet in the step (scratch).
+    revived: Vec<(usize, usize)>,
+    /// Per outlet, its zone if it is reversible, from its killers at the first step.
+    zones: Vec<Option<Zone<D>>>,
 }
 
 impl<const D: usize> Default for Lifecycle<D> {
@@ -277,6 +365,8 @@ impl<const D: usize> Lifecycle<D> {
             dying_velocity: Vec::new(),
             band: Vec::new(),
             band_last: None,
+            revived: Vec::new(),
+            zones: Vec::new(),
         }
     }
 
@@ -359,6 +449,29 @@ impl<const D: usize> Lifecycle<D> {
         Ok(())
     }
 
+    /// The zone of outlet `o` if it is reversible (once the first step has read its killers).
+    fn zone(&self, o: usize) -> Option<Zone<D>> {
+        self.zones.get(o).copied().flatten()
+    }
+
+    /// The zones of the reversible outlets from their killers: centroid, largest contact radius
+    /// (`support · h`), and the outward direction made a unit vector (checked in `validate`).
+    fn read_zones(&mut self, p: &Particles<D>, support: f64) {
+        self.zones = self
+            .outlets
+            .iter()
+            .map(|(g, outlet)| {
+                let dir = outlet.outward.as_ref()?;
+                let outward = Vector::<D>::from_iterator(dir.iter().copied());
+                let killers: Vec<usize> =
+                    p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Killer && p.group()[i] == *g).collect();
+                let centre = killers.iter().fold(Vector::<D>::zeros(), |c, &i| c + p.pos()[i]) / killers.len() as f64;
+                let reach = killers.iter().map(|&i| support * p.h()[i]).fold(0.0, f64::max);
+                Some(Zone { centre, outward: outward.normalize(), reach })
+            })
+            .collect();
+    }
+
     fn inlet_index(&self, group: u32) -> Option<usize> {
         self.inlets.iter().position(|(g, _)| *g == group)
     }
@@ -403,7 +516,7 @@ impl<const D: usize> Lifecycle<D> {
     /// outflow band ([`Lifecycle::killers`]); a dying particle out of every killer's reach is
     /// deleted.
     fn fate(&self, scan: Scan<'_, D>, i: usize) -> Option<Fate> {
-        let Scan { p, nl, support, periodic } = scan;
+        let Scan { p, nl, support, periodic, materials } = scan;
         match p.status()[i] {
             LifeStatus::NewBorn => (self.inlet_index(p.group()[i]).is_some()
                 && contact(p, nl, support, periodic, i, LifeStatus::Mother).is_none())
@@ -419,6 +532,18 @@ impl<const D: usize> Lifecycle<D> {
             }
             LifeStatus::Dying => {
                 let o = self.outlet_index(p.group()[i])?;
+                if let Some(z) = self.zones.get(o).copied().flatten() {
+                    let s = z.depth(periodic, &p.pos()[i]);
+                    if s > zone_thickness(p, materials, support, i) - z.reach {
+                        return Some(Fate::Death(o));
+                    }
+                    // Back across the zone's inner side, which lies a contact radius inside the
+                    // killers (out of every killer's contact, then), so that its copy at `s + T`
+                    // starts inside the far side, not past it; and moving inwards, so that one
+                    // that grazes the side and turns back out does not leave a copy each time.
+                    let back = s < -z.reach && p.vel()[i].dot(&z.outward) < 0.0;
+                    return back.then_some(Fate::Revive(o));
+                }
                 // The paper's reach is the killer's own support; a full buffer's, the dying
                 // particle's.
                 let full = self.outlets[o].1.full_buffer;
@@ -443,7 +568,7 @@ impl<const D: usize> Lifecycle<D> {
     /// time it takes to cross it, two to three spacings, and the rows then arrive as a nearly
     /// steady flow (the same channel: within 1.8 % with a filter of 0.03).
     fn killers(&self, scan: Scan<'_, D>, i: usize) -> Option<std::result::Result<usize, (usize, f64)>> {
-        let Scan { p, nl, support, periodic } = scan;
+        let Scan { p, nl, support, periodic, .. } = scan;
         let (pos, h, status) = (p.pos(), p.h(), p.status());
         let mut nearest: Option<(usize, f64)> = None;
         for j in nl.of(i).map(|j| j as usize).filter(|&j| status[j] == LifeStatus::Killer) {
@@ -481,11 +606,13 @@ impl<const D: usize> Lifecycle<D> {
         nl: &NeighbourList,
         support: f64,
         periodic: &sphkit::PeriodicBox<D>,
+        materials: &[Box<dyn Material<D>>],
     ) {
         let (pos, vel, h, status) = (p.pos(), p.vel(), p.h(), p.status());
         let mut moved = std::mem::take(&mut self.dying_velocity);
         moved.clear();
         let follows = |i: usize| self.outlet_index(p.group()[i]).is_some_and(|o| self.outlets[o].1.follows_fluid);
+        let zone_of = |i: usize| self.outlet_index(p.group()[i]).and_then(|o| self.zone(o));
         for i in p.alive_indices().filter(|&i| status[i] == LifeStatus::Dying && follows(i)) {
             let rc = support * h[i];
             let weight = |j: usize| {
@@ -493,12 +620,35 @@ impl<const D: usize> Lifecycle<D> {
                 (1.0 - q).powi(4) * (1.0 + 4.0 * q)
             };
             let (mut sum, mut total) = (vel[i], 1.0);
+            let (mut adults, mut adult_total, mut adult_p) = (Vector::<D>::zeros(), 0.0, 0.0);
             for j in nl.of(i).map(|j| j as usize).filter(|&j| j != i && status[j].is_fluid_like()) {
                 let w = weight(j);
                 sum += vel[j] * w;
                 total += w;
+                if status[j] == LifeStatus::Adult {
+                    adults += vel[j] * w;
+                    adult_total += w;
+                    adult_p += p.p()[j] * w;
+                }
             }
-            moved.push((i, sum / total));
+            // A reversible outlet's zone takes the velocity of the adults it touches where it
+            // touches any (extrapolated across the killers, as open boundaries do, rather than
+            // lagging behind through its own particles), so that a reversal reaches its rows at
+            // once; deeper in, its particles follow each other.
+            let v = match zone_of(i) {
+                Some(zone) if adult_total > 0.0 => {
+                    // Plus the velocity jump that carries the zone's excess pressure over the
+                    // adults' as an acoustic wave into the fluid, `Δv = −n (p_zone − p̄)/(ρ c0)`
+                    // (the outgoing characteristic of the 1D Euler equations): a zone that only
+                    // moved with the adults would give way wherever they pressed on it, and a gap
+                    // between them would stay open and hold a pressure drop.
+                    let c0 = materials.get(p.material()[i]).map_or(0.0, |m| m.sound_speed());
+                    let jump = (p.p()[i] - adult_p / adult_total) / (p.rho()[i] * c0);
+                    adults / adult_total - zone.outward * if jump.is_finite() { jump } else { 0.0 }
+                }
+                _ => sum / total,
+            };
+            moved.push((i, v));
         }
         self.dying_velocity = moved;
     }
@@ -581,6 +731,9 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             let mut bytes = g.to_le_bytes().to_vec();
             bytes.push(u8::from(outlet.follows_fluid));
             bytes.push(u8::from(outlet.full_buffer));
+            if let Some(dir) = &outlet.outward {
+                sphkit::checkpoint::push_f64s(&mut bytes, dir.iter().copied());
+            }
             bytes.extend_from_slice(outlet.pressure.name().as_bytes());
             sphkit::checkpoint::push_f64s(&mut bytes, outlet.pressure.fingerprint());
             parts.push((format!("outlet `{}`", outlet.name), bytes));
@@ -637,6 +790,18 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             if killers == 0 {
                 return Err(SphError::Empty(format!("outlet `{}` (group {g}) has no killer particles", outlet.name)));
             }
+            if let Some(dir) = &outlet.outward {
+                let length = dir.iter().map(|c| c * c).sum::<f64>().sqrt();
+                if dir.len() != D || !(length.is_finite() && length > 0.0) {
+                    return Err(SphError::IncompatibleBoundary {
+                        boundary: "lifecycle".into(),
+                        reason: format!(
+                            "outlet `{}`: its outward direction {dir:?} must be a finite, non-zero vector of {D} components",
+                            outlet.name
+                        ),
+                    });
+                }
+            }
         }
         for i in particles.alive_indices() {
             let g = particles.group()[i];
@@ -660,6 +825,9 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
     }
 
     fn after_neighbour_search(&mut self, ctx: &mut StepContext<'_, D>, nl: &NeighbourList) -> Result<()> {
+        if self.zones.len() != self.outlets.len() {
+            self.read_zones(ctx.particles, ctx.support);
+        }
         let p = &*ctx.particles;
         self.band.clear();
         self.band.resize(self.outlets.len(), 0.0);
@@ -667,12 +835,16 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         self.dying.clear();
         self.deaths.clear();
         self.backflow.clear();
+        self.revived.clear();
         // Each live particle's fate read from its neighbours, in parallel and in slot order; then
         // applied in that order, so that the band's sums add up as one thread would.
         let fates: Vec<(usize, Fate)> = (0..p.len())
             .into_par_iter()
             .filter(|&i| p.alive()[i])
-            .filter_map(|i| self.fate(Scan { p, nl, support: ctx.support, periodic: ctx.periodic }, i).map(|f| (i, f)))
+            .filter_map(|i| {
+                let scan = Scan { p, nl, support: ctx.support, periodic: ctx.periodic, materials: ctx.materials };
+                self.fate(scan, i).map(|f| (i, f))
+            })
             .collect();
         for (i, fate) in fates {
             match fate {
@@ -681,9 +853,10 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
                 Fate::Dying(o) => self.dying.push((i, o)),
                 Fate::Band(o, w) => self.band[o] += w * p.mass()[i] / p.rho()[i],
                 Fate::Death(o) => self.deaths.push((i, o)),
+                Fate::Revive(o) => self.revived.push((i, o)),
             }
         }
-        self.follow_the_fluid(p, nl, ctx.support, ctx.periodic);
+        self.follow_the_fluid(p, nl, ctx.support, ctx.periodic, ctx.materials);
         let mut guard = self.stats.lock().unwrap();
         let stats = &mut *guard;
         stats.time = ctx.time;
@@ -730,6 +903,9 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         for &(i, o) in &self.dying {
             self.outflow[o] += particles.mass()[i] / particles.rho()[i];
         }
+        for &(i, o) in &self.revived {
+            self.outflow[o] -= particles.mass()[i] / particles.rho()[i];
+        }
 
         for ((_, outlet), &v) in self.outlets.iter_mut().zip(&self.outflow) {
             outlet.pressure.advance(ctx.time, ctx.dt, v);
@@ -739,6 +915,41 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             particles.group_mut()[i] = self.outlets[o].0;
             particles.p_mut()[i] = self.outlets[o].1.pressure.pressure(ctx.time);
             stats.outlets[o].total_dying += 1;
+        }
+        // Where each reversible zone's particles are, so that a copy does not start on top of
+        // one: the zone's rows need not move as one (those beside a wall lag behind), and a
+        // copy `T` behind a row can land where a slower particle still is. There the zone is
+        // full already and the copy is left out; the fluid gains the revived particle all the
+        // same.
+        let mut occupied: Vec<Vec<Vector<D>>> = vec![Vec::new(); self.outlets.len()];
+        if !self.revived.is_empty() {
+            for i in particles.alive_indices().filter(|&i| particles.status()[i] == LifeStatus::Dying) {
+                if let Some(o) = self.outlet_index(particles.group()[i]).filter(|&o| self.zone(o).is_some()) {
+                    occupied[o].push(particles.pos()[i]);
+                }
+            }
+        }
+        for &(i, o) in &self.revived {
+            let zone = self.zone(o).expect("revived at a reversible outlet");
+            let thickness = zone_thickness(particles, ctx.materials, ctx.support, i);
+            let x = ctx.periodic.wrap(particles.pos()[i] + zone.outward * thickness);
+            particles.status_mut()[i] = LifeStatus::Adult;
+            let room = 0.5 * spacing(particles, ctx.materials, i);
+            if occupied[o].iter().any(|y| ctx.periodic.min_image(x - y).norm_squared() < room * room) {
+                continue;
+            }
+            occupied[o].push(x);
+            let mass = particles.mass()[i];
+            let copy = ParticleInit::new(x, mass, particles.rho()[i], particles.h()[i])
+                .with_init_pos(x)
+                .with_velocity(particles.vel()[i])
+                .with_status(LifeStatus::Dying)
+                .with_material(particles.material()[i])
+                .with_group(self.outlets[o].0);
+            let j = particles.spawn(copy)?;
+            particles.p_mut()[j] = self.outlets[o].1.pressure.pressure(ctx.time);
+            stats.outlets[o].backflow_count += 1;
+            stats.outlets[o].backflow_mass += mass;
         }
         if self.outlets.iter().any(|(_, o)| o.full_buffer) {
             // A buffer's particles carry the density their material has at the outlet's pressure,
