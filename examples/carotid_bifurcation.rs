@@ -58,6 +58,11 @@ struct Args {
     /// (the apex swings ±557 Pa against the RCRs' ±1.4–1.9 kPa; docs/validation.md).
     #[arg(long)]
     windkessel: bool,
+    /// Reversible outlets: each outlet keeps a buffer zone of blood a kernel support deep past
+    /// its killers, moving with the blood, through which blood may also flow back in (the
+    /// paper's outlets only delete).
+    #[arg(long)]
+    reversible_outlets: bool,
     /// Heartbeats after the filling; the last is the one reported, and with two or more each
     /// outlet's change of volume from the beat before is printed (is the flow periodic yet?).
     #[arg(long, default_value_t = 3)]
@@ -132,6 +137,7 @@ fn config(args: &Args) -> sphkit::Result<carotid::Config> {
     cfg.t_fill = args.t_fill.unwrap_or(cfg.t_fill);
     cfg.beats = args.beats;
     cfg.windkessel = args.windkessel;
+    cfg.reversible_outlets = args.reversible_outlets;
     (cfg.wall_layers, cfg.elastic_wall, cfg.wall_damping) = (args.wall_layers, args.elastic_wall, args.wall_damping);
     cfg.blood = match args.blood.as_str() {
         "newtonian" => None,

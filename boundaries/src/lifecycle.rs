@@ -80,6 +80,11 @@ enum Fate {
     Death(usize),
     /// A dying particle carried back inside reversible outlet `o`: an adult again.
     Revive(usize),
+    /// An adult in the mothers' reach of reversible inlet `k` while its flow runs back: a
+    /// new-born again if a start of the inlet near it has none.
+    Rejoin(usize),
+    /// A new-born of reversible inlet `k` back behind the plane of its starts: deleted.
+    Return(usize),
 }
 
 /// The buffer zone of a reversible outlet ([`Outlet::reversible`]): the killers' centroid, the
@@ -120,6 +125,7 @@ struct Scan<'a, const D: usize> {
     support: f64,
     periodic: &'a sphkit::PeriodicBox<D>,
     materials: &'a [Box<dyn Material<D>>],
+    time: f64,
 }
 
 /// One inlet: the mothers and new-borns that carry its group tag.
@@ -133,6 +139,9 @@ pub struct Inlet<const D: usize> {
     pub density: f64,
     /// Birth spacing along the flow, if set: see [`Inlet::with_spacing`].
     pub spacing: Option<f64>,
+    /// The inward direction of an inlet whose prescribed flow may turn back towards its
+    /// mothers: see [`Inlet::reversible`].
+    pub inward: Option<Vector<D>>,
 }
 
 /// One outlet: the killers that carry its group tag.
@@ -155,7 +164,7 @@ pub struct Outlet {
 impl<const D: usize> Inlet<D> {
     /// An inlet with the given prescribed velocity and fresh-copy density.
     pub fn new(name: &str, velocity: VelocityFn<D>, density: f64) -> Self {
-        Self { name: name.into(), velocity, density, spacing: None }
+        Self { name: name.into(), velocity, density, spacing: None, inward: None }
     }
 
     /// Keeps the births exactly `spacing` apart along the flow. Contact with the mothers is
@@ -169,6 +178,28 @@ impl<const D: usize> Inlet<D> {
     /// velocity oblique to the mothers, say) it starts at the initial position, as in the paper.
     pub fn with_spacing(mut self, spacing: f64) -> Self {
         self.spacing = Some(spacing);
+        self
+    }
+}
+
+impl<const D: usize> Inlet<D> {
+    /// Lets the prescribed velocity turn back towards the mothers over a cycle (a femoral or
+    /// aortic-root waveform); `inward` is the way the fluid enters. While it flows in, the
+    /// paper's rule holds (a new-born out of its mothers' reach becomes an adult and is copied
+    /// back to its start). While the prescribed velocity at a start points back (`v · n < 0`):
+    ///
+    /// * an adult that comes within a mother's reach becomes a new-born again, its start the
+    ///   point on the plane of the new-borns' starts (their centroid, normal `inward`) behind
+    ///   it, so that when the flow turns forward it is copied back there as the others are;
+    /// * a new-born that has moved back behind that plane is deleted, counted in the inlet's
+    ///   [`FlowCounter::backflow_mass`].
+    ///
+    /// The new-borns thus keep the layer between the mothers and the adults in both directions
+    /// and move as the profile says, and what goes back out is counted. Like a reversible
+    /// outlet, this needs the one thing the paper's one-way inlet does not: which way is in.
+    /// Without it an inlet refuses a profile that points towards its mothers at t = 0.
+    pub fn reversible(mut self, inward: Vector<D>) -> Self {
+        self.inward = Some(inward);
         self
     }
 }
@@ -305,6 +336,10 @@ impl Outlet {
 ///   The paper's rules are one-way (an inlet only creates, an outlet only deletes, and neither
 ///   needs to know which side is outside); a boundary that does both needs one direction, the
 ///   way out, to know where the fluid that comes back in is drawn from;
+/// * at a [reversible](Inlet::reversible) inlet the prescribed flow may run back: while it
+///   does, an adult in a mother's reach becomes a new-born again at the nearest start of the
+///   inlet that has none, and a new-born back behind the plane of the starts is deleted (and
+///   counted as backflow), so that the new-borns keep one per start in both directions;
 /// * an adult that has drifted back across the inlet, i.e. is nearer to one of its mothers than
 ///   to the initial position of any of its new-borns (the inlet's surface lies between the two),
 ///   has flowed out through the inlet: it is deleted and counted in the inlet's
@@ -342,6 +377,13 @@ pub struct Lifecycle<const D: usize> {
     revived: Vec<(usize, usize)>,
     /// Per outlet, its zone if it is reversible, from its killers at the first step.
     zones: Vec<Option<Zone<D>>>,
+    /// Per inlet, the plane of its new-borns' starts if it is reversible (first step).
+    starts: Vec<Option<(Vector<D>, Vector<D>)>>,
+    /// Per inlet, its new-borns' starts if it is reversible (first step).
+    sites: Vec<Vec<Vector<D>>>,
+    /// Adults rejoining and new-borns returning through reversible inlets (scratch).
+    rejoined: Vec<(usize, usize)>,
+    returned: Vec<(usize, usize)>,
 }
 
 impl<const D: usize> Default for Lifecycle<D> {
@@ -367,6 +409,10 @@ impl<const D: usize> Lifecycle<D> {
             band_last: None,
             revived: Vec::new(),
             zones: Vec::new(),
+            starts: Vec::new(),
+            sites: Vec::new(),
+            rejoined: Vec::new(),
+            returned: Vec::new(),
         }
     }
 
@@ -425,6 +471,21 @@ impl<const D: usize> Lifecycle<D> {
                 });
             }
         }
+        if let Some(n) = inlet.inward {
+            let length = n.norm();
+            if !(length.is_finite() && length > 0.0) {
+                return Err(SphError::IncompatibleBoundary {
+                    boundary: "lifecycle".into(),
+                    reason: format!(
+                        "inlet `{}`: its inward direction {:?} must be a finite, non-zero vector",
+                        inlet.name,
+                        n.as_slice()
+                    ),
+                });
+            }
+            // A reversible inlet may start with its flow running back.
+            return Ok(());
+        }
         let mut flux = 0.0;
         for x in of(LifeStatus::NewBorn) {
             let nearest = mothers.iter().min_by(|a, b| (*a - x).norm_squared().total_cmp(&(*b - x).norm_squared()));
@@ -468,6 +529,44 @@ impl<const D: usize> Lifecycle<D> {
                 let centre = killers.iter().fold(Vector::<D>::zeros(), |c, &i| c + p.pos()[i]) / killers.len() as f64;
                 let reach = killers.iter().map(|&i| support * p.h()[i]).fold(0.0, f64::max);
                 Some(Zone { centre, outward: outward.normalize(), reach })
+            })
+            .collect();
+    }
+
+    /// The plane of inlet `k`'s new-borns' starts (centroid, unit inward normal) if it is
+    /// reversible (once the first step has read them).
+    fn start_plane(&self, k: usize) -> Option<(Vector<D>, Vector<D>)> {
+        self.starts.get(k).copied().flatten()
+    }
+
+    /// The planes of the reversible inlets' starts, and the starts, from their new-borns'
+    /// initial positions.
+    fn read_starts(&mut self, p: &Particles<D>) {
+        self.sites = self
+            .inlets
+            .iter()
+            .map(|(g, inlet)| match inlet.inward {
+                Some(_) => p
+                    .alive_indices()
+                    .filter(|&i| p.status()[i] == LifeStatus::NewBorn && p.group()[i] == *g)
+                    .map(|i| p.init_pos()[i])
+                    .collect(),
+                None => Vec::new(),
+            })
+            .collect();
+        self.planes_from_sites();
+    }
+
+    /// Each reversible inlet's plane from its starts: their centroid, normal `inward`.
+    fn planes_from_sites(&mut self) {
+        self.starts = self
+            .inlets
+            .iter()
+            .zip(&self.sites)
+            .map(|((_, inlet), sites)| {
+                let inward = inlet.inward?;
+                let centre = sites.iter().fold(Vector::<D>::zeros(), |c, x| c + x) / sites.len() as f64;
+                Some((centre, inward.normalize()))
             })
             .collect();
     }
@@ -516,12 +615,30 @@ impl<const D: usize> Lifecycle<D> {
     /// outflow band ([`Lifecycle::killers`]); a dying particle out of every killer's reach is
     /// deleted.
     fn fate(&self, scan: Scan<'_, D>, i: usize) -> Option<Fate> {
-        let Scan { p, nl, support, periodic, materials } = scan;
+        let Scan { p, nl, support, periodic, materials, time } = scan;
         match p.status()[i] {
-            LifeStatus::NewBorn => (self.inlet_index(p.group()[i]).is_some()
-                && contact(p, nl, support, periodic, i, LifeStatus::Mother).is_none())
-            .then_some(Fate::Copy),
+            LifeStatus::NewBorn => {
+                let k = self.inlet_index(p.group()[i])?;
+                if let Some((centre, inward)) = self.start_plane(k) {
+                    if periodic.min_image(p.pos()[i] - centre).dot(&inward) < 0.0 {
+                        return Some(Fate::Return(k));
+                    }
+                }
+                contact(p, nl, support, periodic, i, LifeStatus::Mother).is_none().then_some(Fate::Copy)
+            }
             LifeStatus::Adult => {
+                let reversible = self.starts.iter().any(Option::is_some);
+                if let Some(m) = contact(p, nl, support, periodic, i, LifeStatus::Mother).filter(|_| reversible) {
+                    let k = self.inlet_index(p.group()[m]);
+                    if let Some((k, (centre, inward))) = k.and_then(|k| Some((k, self.start_plane(k)?))) {
+                        let x = p.pos()[i];
+                        let start = x - inward * periodic.min_image(x - centre).dot(&inward);
+                        // The flow the inlet prescribes at the plane behind the adult runs back.
+                        if (self.inlets[k].1.velocity)(&start, time).dot(&inward) < 0.0 {
+                            return Some(Fate::Rejoin(k));
+                        }
+                    }
+                }
                 if let Some(k) = self.behind_inlet(p, nl, periodic, i) {
                     return Some(Fate::Backflow(k));
                 }
@@ -693,12 +810,34 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
     /// The flow counters: everything else is in the particles' status and group tags.
     fn save_state(&self) -> Result<Vec<u8>> {
         let models: Vec<Vec<f64>> = self.outlets.iter().map(|(_, o)| o.pressure.state()).collect();
-        sphkit::checkpoint::encode("lifecycle counters", &(&*self.stats.lock().unwrap(), models, &self.band_last))
+        // The reversible inlets' starts, read from the new-borns at the first step: a restored
+        // run's new-borns need not hold every start then (those whose new-born has gone back).
+        let sites: Vec<Vec<Vec<f64>>> =
+            self.sites.iter().map(|s| s.iter().map(|x| x.iter().copied().collect()).collect()).collect();
+        let state = (&*self.stats.lock().unwrap(), models, &self.band_last, sites);
+        sphkit::checkpoint::encode("lifecycle counters", &state)
     }
 
     fn restore_state(&mut self, state: &[u8]) -> Result<()> {
-        let (stats, models, band): (LifecycleStats, Vec<Vec<f64>>, Option<Vec<f64>>) =
-            sphkit::checkpoint::decode("lifecycle counters", state)?;
+        type State = (LifecycleStats, Vec<Vec<f64>>, Option<Vec<f64>>, Vec<Vec<Vec<f64>>>);
+        let (stats, models, band, sites): State = sphkit::checkpoint::decode("lifecycle counters", state)?;
+        if !sites.is_empty() {
+            if sites.len() != self.inlets.len() || sites.iter().flatten().any(|x| x.len() != D) {
+                return Err(SphError::IncompatibleBoundary {
+                    boundary: "lifecycle".into(),
+                    reason: format!(
+                        "the checkpoint's inlet starts ({} inlets) do not fit this lifecycle's {} inlets in {D} dimensions",
+                        sites.len(),
+                        self.inlets.len()
+                    ),
+                });
+            }
+            self.sites = sites
+                .iter()
+                .map(|s| s.iter().map(|x| Vector::<D>::from_iterator(x.iter().copied())).collect())
+                .collect();
+            self.planes_from_sites();
+        }
         restore_counters("lifecycle", &self.stats, stats, |s| (s.inlets.len(), s.outlets.len()))?;
         if band.as_ref().is_some_and(|b| b.len() != self.outlets.len()) {
             return Err(SphError::IncompatibleBoundary {
@@ -721,6 +860,9 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         for (g, inlet) in &self.inlets {
             let mut bytes = g.to_le_bytes().to_vec();
             sphkit::checkpoint::push_f64s(&mut bytes, [inlet.density, inlet.spacing.unwrap_or(-1.0)]);
+            if let Some(n) = inlet.inward {
+                sphkit::checkpoint::push_f64s(&mut bytes, n.iter().copied());
+            }
             let at = particles.alive_indices().filter(|&i| {
                 matches!(particles.status()[i], LifeStatus::Mother | LifeStatus::NewBorn) && particles.group()[i] == *g
             });
@@ -828,6 +970,9 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         if self.zones.len() != self.outlets.len() {
             self.read_zones(ctx.particles, ctx.support);
         }
+        if self.starts.len() != self.inlets.len() {
+            self.read_starts(ctx.particles);
+        }
         let p = &*ctx.particles;
         self.band.clear();
         self.band.resize(self.outlets.len(), 0.0);
@@ -836,13 +981,22 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         self.deaths.clear();
         self.backflow.clear();
         self.revived.clear();
+        self.rejoined.clear();
+        self.returned.clear();
         // Each live particle's fate read from its neighbours, in parallel and in slot order; then
         // applied in that order, so that the band's sums add up as one thread would.
         let fates: Vec<(usize, Fate)> = (0..p.len())
             .into_par_iter()
             .filter(|&i| p.alive()[i])
             .filter_map(|i| {
-                let scan = Scan { p, nl, support: ctx.support, periodic: ctx.periodic, materials: ctx.materials };
+                let scan = Scan {
+                    p,
+                    nl,
+                    support: ctx.support,
+                    periodic: ctx.periodic,
+                    materials: ctx.materials,
+                    time: ctx.time,
+                };
                 self.fate(scan, i).map(|f| (i, f))
             })
             .collect();
@@ -854,6 +1008,8 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
                 Fate::Band(o, w) => self.band[o] += w * p.mass()[i] / p.rho()[i],
                 Fate::Death(o) => self.deaths.push((i, o)),
                 Fate::Revive(o) => self.revived.push((i, o)),
+                Fate::Rejoin(k) => self.rejoined.push((i, k)),
+                Fate::Return(k) => self.returned.push((i, k)),
             }
         }
         self.follow_the_fluid(p, nl, ctx.support, ctx.periodic, ctx.materials);
@@ -864,6 +1020,33 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
         let particles = &mut *ctx.particles;
         for &(i, v) in &self.dying_velocity {
             particles.vel_mut()[i] = v;
+        }
+        // An adult rejoins at the start nearest to it that has no new-born (the inlet's
+        // columns keep one new-born each, whose copies land at its start); where that start has
+        // one, it stays an adult. Without this two adults side by side became new-borns a
+        // tenth of a spacing apart, and both were copied at every turn of the flow.
+        if !self.rejoined.is_empty() {
+            let mut taken: Vec<Vec<Vector<D>>> = vec![Vec::new(); self.inlets.len()];
+            for i in particles.alive_indices().filter(|&i| particles.status()[i] == LifeStatus::NewBorn) {
+                if let Some(k) = self.inlet_index(particles.group()[i]).filter(|&k| !self.sites[k].is_empty()) {
+                    taken[k].push(particles.init_pos()[i]);
+                }
+            }
+            for &(i, k) in &self.rejoined {
+                let x = particles.pos()[i];
+                let distance = |y: &Vector<D>| ctx.periodic.min_image(x - y).norm_squared();
+                let Some(&site) = self.sites[k].iter().min_by(|a, b| distance(a).total_cmp(&distance(b))) else {
+                    continue;
+                };
+                if taken[k].contains(&site) {
+                    continue;
+                }
+                taken[k].push(site);
+                particles.status_mut()[i] = LifeStatus::NewBorn;
+                particles.group_mut()[i] = self.inlets[k].0;
+                particles.init_pos_mut()[i] = site;
+                particles.vel_mut()[i] = (self.inlets[k].1.velocity)(&site, ctx.time);
+            }
         }
         for &i in &self.copies {
             let g = particles.group()[i];
@@ -978,7 +1161,7 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             particles.delete(i)?;
             stats.outlets[o].add(mass);
         }
-        for &(i, k) in &self.backflow {
+        for &(i, k) in self.backflow.iter().chain(&self.returned) {
             let mass = particles.mass()[i];
             particles.delete(i)?;
             stats.inlets[k].backflow_count += 1;

@@ -394,6 +394,9 @@ pub struct Config {
     /// no dying particle in diastole, and the RCRs' low pressure then does not reach the blood
     /// (see docs/validation.md, "Carotid: several beats and Windkessel outlets").
     pub windkessel: bool,
+    /// Reversible outlets ([`sphkit_boundaries::Outlet::reversible`]): a buffer zone a kernel
+    /// support deep past each outlet's killers, through which blood may also flow back in.
+    pub reversible_outlets: bool,
     /// A shear-thinning viscosity law for the blood (its SI values hold in g, mm, s: 1 Pa·s is
     /// 1 g/(mm·s)); `None`: Newtonian, [`MU`].
     pub blood: Option<ShearViscosity>,
@@ -415,6 +418,7 @@ impl Config {
             wall_damping: 0.0,
             origin: None,
             windkessel: false,
+            reversible_outlets: false,
             blood: None,
         }
     }
@@ -642,6 +646,7 @@ pub fn build_in(
     for (k, name) in g.outlet_names.iter().enumerate() {
         let outlet = Outlet::new(name);
         let outlet = if cfg.windkessel { outlet.with_model(windkessel_for(name)?) } else { outlet };
+        let outlet = if cfg.reversible_outlets { outlet.reversible(g.outlets[k].normal) } else { outlet };
         lc = lc.outlet(k as u32 + 1, outlet);
     }
     let stats = lc.stats();
