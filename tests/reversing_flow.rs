@@ -106,6 +106,48 @@ fn state(sim: &Simulation<2, QuinticSpline>, stats: &LifecycleStats) -> Vec<u64>
     out
 }
 
+/// What two periods of a run give: over the second, the flow rate through mid-length beside
+/// the expected one and what `extra` reads, each 32 times; the closest pair over both; `count`
+/// at t = 0 and after each period.
+struct Record {
+    measured: Vec<(f64, f64)>,
+    expected: Vec<(f64, f64)>,
+    extra: Vec<(f64, f64)>,
+    closest: f64,
+    counts: Vec<usize>,
+}
+
+fn record(
+    sim: &mut Simulation<2, QuinticSpline>,
+    expected: impl Fn(f64) -> f64,
+    count: impl Fn(&Simulation<2, QuinticSpline>) -> usize,
+    extra: impl Fn(&Simulation<2, QuinticSpline>) -> f64,
+) -> Record {
+    let mid = Section::new(Vector::<2>::new(0.5 * LENGTH, 0.0), Vector::<2>::x(), 0.5 + DX).unwrap();
+    let samples = 32;
+    let mut r = Record {
+        measured: Vec::new(),
+        expected: Vec::new(),
+        extra: Vec::new(),
+        closest: f64::INFINITY,
+        counts: vec![count(sim)],
+    };
+    for k in 1..=2 * samples {
+        let t = PERIOD * k as f64 / samples as f64;
+        sim.run_until(t).unwrap();
+        r.closest = r.closest.min(closest_pair(sim));
+        if k % samples == 0 {
+            r.counts.push(count(sim));
+        }
+        if k > samples {
+            r.measured.push((t, sim.flux(&mid)));
+            r.expected.push((t, expected(t)));
+            r.extra.push((t, extra(sim)));
+        }
+    }
+    r
+}
+
 /// Runs `n1 + n2` steps straight, and `n1` steps, a checkpoint, a restore into a fresh build and
 /// `n2` more; returns both states and the straight run's counters, with the first run as it was
 /// at the checkpoint.
@@ -188,35 +230,22 @@ fn fluid_leaves_and_comes_back_through_reversible_outlets() {
     let (mut sim, stats) = build_outlets();
     let womersley = outlet_womersley();
     let mass0 = fluid_mass(&sim);
-    let mid = Section::new(Vector::<2>::new(0.5 * LENGTH, 0.0), Vector::<2>::x(), 0.5 + DX).unwrap();
-    let samples = 32;
-    let (mut measured, mut analytic, mut drop) = (Vec::new(), Vec::new(), Vec::new());
-    let mut closest = f64::INFINITY;
-    let mut counts = vec![inside(&sim)];
-    for k in 1..=2 * samples {
-        let t = PERIOD * k as f64 / samples as f64;
-        sim.run_until(t).unwrap();
-        closest = closest.min(closest_pair(&sim));
-        if k % samples == 0 {
-            counts.push(inside(&sim));
-        }
-        if k > samples {
-            measured.push((t, sim.flux(&mid)));
-            analytic.push((t, womersley.flow_rate(t)));
-            // The adults' mean pressure over slabs half a length wide at x = 0.5 and 1.5.
-            let p = sim.particles();
-            let slab = |x0: f64| {
-                let at: Vec<f64> = p
-                    .alive_indices()
-                    .filter(|&i| p.status()[i] == LifeStatus::Adult && (p.pos()[i][0] - x0).abs() < 0.25)
-                    .map(|i| p.p()[i])
-                    .collect();
-                at.iter().sum::<f64>() / at.len() as f64
-            };
-            drop.push((t, slab(0.25 * LENGTH) - slab(0.75 * LENGTH)));
-        }
-    }
-    let ((_, q), (_, q_exact)) = (harmonic(&measured), harmonic(&analytic));
+    // The adults' mean pressure over slabs half a length wide at x = 0.5 and 1.5.
+    let drop = |sim: &Simulation<2, QuinticSpline>| {
+        let p = sim.particles();
+        let slab = |x0: f64| {
+            let at: Vec<f64> = p
+                .alive_indices()
+                .filter(|&i| p.status()[i] == LifeStatus::Adult && (p.pos()[i][0] - x0).abs() < 0.25)
+                .map(|i| p.p()[i])
+                .collect();
+            at.iter().sum::<f64>() / at.len() as f64
+        };
+        slab(0.25 * LENGTH) - slab(0.75 * LENGTH)
+    };
+    let Record { measured, expected, extra: drop, closest, counts } =
+        record(&mut sim, |t| womersley.flow_rate(t), inside, drop);
+    let ((_, q), (_, q_exact)) = (harmonic(&measured), harmonic(&expected));
     let s = stats.lock().unwrap().clone();
     let left = sim.fluid_outside(|x| x[1].abs() < 0.5 + 0.5 * DX);
     let phase = (q.arg() - q_exact.arg()).to_degrees();
@@ -350,24 +379,9 @@ fn fluid_flows_back_out_through_a_reversible_inlet() {
     let (mut sim, stats) = build_inlet(true).unwrap();
     let womersley = inlet_womersley();
     let mass0 = fluid_mass(&sim);
-    let mid = Section::new(Vector::<2>::new(0.5 * LENGTH, 0.0), Vector::<2>::x(), 0.5 + DX).unwrap();
-    let samples = 32;
-    let (mut measured, mut prescribed) = (Vec::new(), Vec::new());
-    let mut closest = f64::INFINITY;
-    let mut counts = vec![adults(&sim)];
-    for k in 1..=2 * samples {
-        let t = PERIOD * k as f64 / samples as f64;
-        sim.run_until(t).unwrap();
-        closest = closest.min(closest_pair(&sim));
-        if k % samples == 0 {
-            counts.push(adults(&sim));
-        }
-        if k > samples {
-            measured.push((t, sim.flux(&mid)));
-            prescribed.push((t, womersley.flow_rate(t)));
-        }
-    }
-    let ((q0, q), (q0_exact, q_exact)) = (harmonic(&measured), harmonic(&prescribed));
+    let Record { measured, expected, closest, counts, .. } =
+        record(&mut sim, |t| womersley.flow_rate(t), adults, |_| 0.0);
+    let ((q0, q), (q0_exact, q_exact)) = (harmonic(&measured), harmonic(&expected));
     let s = stats.lock().unwrap().clone();
     let left = sim.fluid_outside(|x| x[1].abs() < 0.5 + 0.5 * DX);
     let phase = (q.arg() - q_exact.arg()).to_degrees();
