@@ -401,3 +401,41 @@ fn planes_1d_and_3d() {
     planes_tube::<1>();
     planes_tube::<3>();
 }
+
+/// Fluid pushed back through an inlet of birth and death planes: every adult that has flowed
+/// upstream across the birth plane by more than half a spacing is deleted and counted as the
+/// plane's backflow (1D tube, everything moving upstream at u, for 5 spacings of travel).
+#[test]
+fn planes_delete_fluid_pushed_back_across_a_birth_plane() {
+    use sphkit_boundaries::{BirthPlane, DeathPlane, Planes};
+    let (dx, u) = (0.1, 1.0);
+    let dir = Vector::<1>::new(1.0);
+    let mut inits = vec![ParticleInit::new(Vector::<1>::new(-0.5 * dx), dx, 1.0, dx)
+        .with_status(LifeStatus::NewBorn)
+        .with_velocity(-dir * u)];
+    for i in 1..12 {
+        inits.push(ParticleInit::new(Vector::<1>::new((i as f64 - 0.5) * dx), dx, 1.0, dx).with_velocity(-dir * u));
+    }
+    let planes = Planes::new()
+        .birth(BirthPlane::new(dir * (0.5 * dx), dir, 0, profiles::uniform(-dir * u), 1.0).unwrap())
+        .death(DeathPlane::new(dir * (12.0 * dx), dir).unwrap());
+    let stats = planes.stats();
+    let mut sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
+        .material(NewtonianFluid::new(1.0, 10.0 * u, 0.01).unwrap())
+        .boundary(planes)
+        .build()
+        .unwrap();
+    sim.run_until(5.0 * dx / u).unwrap();
+    let s = stats.lock().unwrap();
+    let (births, back) = (s.births[0], s.births[0].backflow_count);
+    let adults = sim.particles().count_status(LifeStatus::Adult);
+    println!(
+        "planes, flow pushed back: {back} adults deleted behind the birth plane, {adults} left, {} births",
+        births.total_count
+    );
+    // The adults that started at 0.5 … 4.5 spacings have gone half a spacing past the plane.
+    assert_eq!(back, 5, "{births:?}");
+    assert_eq!(adults, 11 - 5);
+    assert!((births.backflow_mass - 5.0 * dx).abs() < 1e-12);
+    assert_eq!(births.total_count, 0, "a new-born moving upstream is never copied");
+}

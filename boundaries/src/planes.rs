@@ -84,6 +84,15 @@ pub struct PlanesStats {
 ///
 /// An adult past any death plane is deleted. All outlets must therefore lie on planes; a single
 /// death plane cannot serve two outlets that are not parallel.
+///
+/// An adult that has flowed back upstream across a birth plane by more than half its spacing
+/// `(m/ρ0)^{1/D}` (anywhere: the plane is unbounded, as a death plane is) is deleted too, and counted in that plane's [`FlowCounter::backflow_mass`]:
+/// without it, fluid pushed back through an inlet would pile up among its new-borns and the
+/// reservoir behind them, where particles pair up (the lifecycle's inlets delete it the same
+/// way). Flow that reverses for good is beyond the planes: nothing re-enters at a death plane,
+/// and new-borns whose prescribed velocity points upstream drift back and are never copied
+/// (the lifecycle's [`crate::Inlet::reversible`] and [`crate::Outlet::reversible`] handle
+/// both directions).
 pub struct Planes<const D: usize> {
     births: Vec<BirthPlane<D>>,
     deaths: Vec<DeathPlane<D>>,
@@ -91,6 +100,8 @@ pub struct Planes<const D: usize> {
     stats: Arc<Mutex<PlanesStats>>,
     copies: Vec<(usize, usize)>,
     kills: Vec<(usize, usize)>,
+    /// Adults back upstream of a birth plane in the step (scratch).
+    backflow: Vec<(usize, usize)>,
 }
 
 impl<const D: usize> Default for Planes<D> {
@@ -109,6 +120,7 @@ impl<const D: usize> Planes<D> {
             stats: Arc::new(Mutex::new(PlanesStats::default())),
             copies: Vec::new(),
             kills: Vec::new(),
+            backflow: Vec::new(),
         }
     }
 
@@ -201,6 +213,7 @@ impl<const D: usize> Boundary<D> for Planes<D> {
         let p = &*ctx.particles;
         self.copies.clear();
         self.kills.clear();
+        self.backflow.clear();
         for i in p.alive_indices() {
             let x = p.pos()[i];
             match p.status()[i] {
@@ -215,6 +228,12 @@ impl<const D: usize> Boundary<D> for Planes<D> {
                 LifeStatus::Adult => {
                     if let Some(k) = self.deaths.iter().position(|d| d.passed(&x)) {
                         self.kills.push((i, k));
+                    } else if !self.births.is_empty() {
+                        let rho0 = ctx.materials.get(p.material()[i]).map_or(p.rho()[i], |m| m.rest_density());
+                        let half = 0.5 * (p.mass()[i] / rho0).powf(1.0 / D as f64);
+                        if let Some(k) = self.births.iter().position(|b| (x - b.point).dot(&b.normal) < -half) {
+                            self.backflow.push((i, k));
+                        }
                     }
                 }
                 _ => {}
@@ -245,6 +264,12 @@ impl<const D: usize> Boundary<D> for Planes<D> {
             let mass = particles.mass()[i];
             particles.delete(i)?;
             stats.deaths[k].add(mass);
+        }
+        for &(i, k) in &self.backflow {
+            let mass = particles.mass()[i];
+            particles.delete(i)?;
+            stats.births[k].backflow_count += 1;
+            stats.births[k].backflow_mass += mass;
         }
         Ok(())
     }
