@@ -30,7 +30,8 @@
 //! the starts (not at the nearest free start) had put two new-borns a tenth of a spacing apart,
 //! both copied at every turn: 21 % more births than the flow, +11.6 % on the amplitude.
 //!
-//! Runs stopped and restored from a checkpoint while fluid comes back in go on bitwise.
+//! Runs stopped and restored from a checkpoint while fluid comes back in go on bitwise, and
+//! runs on 1 and 2 threads agree bit for bit.
 
 use std::sync::{Arc, Mutex};
 
@@ -463,4 +464,27 @@ fn a_run_stopped_while_its_inlet_flows_back_goes_on_bitwise() {
     assert!(newborns < 16, "every start has its new-born at t = {}", first.time());
     assert!(stats.inlets[0].backflow_count > 0, "nothing went back out through the inlet: {:?}", stats.inlets[0]);
     assert_eq!(straight, restored, "the restored run differs");
+}
+
+/// The state after `steps` steps of `build`'s run on a pool of `threads` threads.
+fn on_threads(threads: usize, build: impl Fn() -> Run + Send + Sync, steps: usize) -> Vec<u64> {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
+        let (mut sim, stats) = build();
+        for _ in 0..steps {
+            sim.step().unwrap();
+        }
+        let stats = stats.lock().unwrap().clone();
+        state(&sim, &stats)
+    })
+}
+
+#[test]
+fn reversing_runs_are_bitwise_the_same_on_1_and_2_threads() {
+    // Through the outlets' first reversal (t ≈ 0.9) and the inlet's backflow (t ≈ 2.5).
+    assert!(
+        on_threads(1, build_outlets, 1200) == on_threads(2, build_outlets, 1200),
+        "outlets: 1 and 2 threads differ"
+    );
+    let inlet = || build_inlet(true).unwrap();
+    assert!(on_threads(1, inlet, 3300) == on_threads(2, inlet, 3300), "inlet: 1 and 2 threads differ");
 }
