@@ -25,8 +25,10 @@ pub struct FlowCounter {
     /// Particles that started dying at this outlet since the start (outlets only).
     pub total_dying: usize,
     /// Fluid that flowed back through this boundary since the start: at an inlet, the adults
-    /// deleted behind it (see [`Lifecycle`]); at a reversible outlet ([`Outlet::reversible`]),
-    /// the dying particles started at the far side of its zone as fluid came back in.
+    /// deleted behind it (see [`Lifecycle`]) and, at a reversible one ([`Inlet::reversible`]),
+    /// the new-borns deleted behind its starts; at a reversible outlet ([`Outlet::reversible`]),
+    /// the dying particles started at the far side of its zone as fluid came back in; at a
+    /// birth plane ([`crate::Planes`]), the adults deleted upstream of it.
     pub backflow_count: usize,
     /// Mass of those particles.
     pub backflow_mass: f64,
@@ -620,7 +622,10 @@ impl<const D: usize> Lifecycle<D> {
             LifeStatus::NewBorn => {
                 let k = self.inlet_index(p.group()[i])?;
                 if let Some((centre, inward)) = self.start_plane(k) {
-                    if periodic.min_image(p.pos()[i] - centre).dot(&inward) < 0.0 {
+                    // Moving back as well: a new-born that stands at its start (the profile is
+                    // zero at a wall) lies on the plane up to round-off, on either side.
+                    let behind = periodic.min_image(p.pos()[i] - centre).dot(&inward) < 0.0;
+                    if behind && p.vel()[i].dot(&inward) < 0.0 {
                         return Some(Fate::Return(k));
                     }
                 }
