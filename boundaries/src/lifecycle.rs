@@ -190,11 +190,13 @@ impl<const D: usize> Inlet<D> {
     /// paper's rule holds (a new-born out of its mothers' reach becomes an adult and is copied
     /// back to its start). While the prescribed velocity at a start points back (`v · n < 0`):
     ///
-    /// * an adult that comes within a mother's reach becomes a new-born again, its start the
-    ///   point on the plane of the new-borns' starts (their centroid, normal `inward`) behind
-    ///   it, so that when the flow turns forward it is copied back there as the others are;
-    /// * a new-born that has moved back behind that plane is deleted, counted in the inlet's
-    ///   [`FlowCounter::backflow_mass`].
+    /// * an adult that comes within a mother's reach becomes a new-born again at the nearest of
+    ///   the inlet's starts that has no new-born (it stays an adult where that start has one),
+    ///   so that when the flow turns forward it is copied back there as the others are, and the
+    ///   inlet keeps one new-born per start (two adults side by side, rejoining where they
+    ///   were, would stay a fraction of a spacing apart and both be copied at every turn);
+    /// * a new-born moving back behind the plane of the starts (their centroid, normal
+    ///   `inward`) is deleted, counted in the inlet's [`FlowCounter::backflow_mass`].
     ///
     /// The new-borns thus keep the layer between the mothers and the adults in both directions
     /// and move as the profile says, and what goes back out is counted. Like a reversible
@@ -292,11 +294,18 @@ impl Outlet {
     ///   that an adult in contact with the killers has its whole support filled;
     /// * a dying particle past the zone's far side is deleted (not when it leaves the killers'
     ///   contact);
-    /// * a dying particle that the fluid carries back inside, across the zone's inner side (`s < −r_k`),
-    ///   becomes an adult again, and a copy of it (same mass, density and velocity; dying) starts
-    ///   `T` further out, at the far side of the zone, so that the zone keeps its particles;
-    ///   rows that enter one spacing apart leave copies one spacing apart, as a zone of whole
-    ///   spacings repeats the lattice of the flow through it;
+    /// * a dying particle that the fluid carries back inside, across the zone's inner side
+    ///   (`s < −r_k`, moving inwards), becomes an adult again, and a copy of it (same mass,
+    ///   density and velocity; dying) starts `T` further out, at the far side of the zone, so
+    ///   that the zone keeps its particles; rows that enter one spacing apart leave copies one
+    ///   spacing apart, as a zone of whole spacings repeats the lattice of the flow through it;
+    ///   no copy starts within half a spacing of a zone particle (beside a wall the zone's rows
+    ///   lag, and a copy would land on a slower one);
+    /// * the zone's particles move with the adults they touch (the Wendland-weighted mean of
+    ///   their velocities), less `n (p_zone − p̄)/(ρ c0)` for `p̄` the adults' mean pressure: the
+    ///   velocity jump that carries the zone's excess pressure into the fluid as an acoustic
+    ///   wave, without which a gap between zone and fluid stays open and holds a pressure drop;
+    ///   deeper in, with no adult in reach, they follow each other;
     /// * the copies are counted in the outlet's [`FlowCounter::backflow_mass`], and the volume
     ///   that re-enters is taken off the flow the outlet's pressure model sees.
     ///
