@@ -112,8 +112,21 @@ fn zone_thickness<const D: usize>(p: &Particles<D>, materials: &[Box<dyn Materia
     (support * p.h()[i] / dx - 1e-9).ceil().max(1.0) * dx
 }
 
+/// Refuses a reversible boundary's direction that is not a finite, non-zero vector of `D`
+/// components; `what` names it ("outlet `x`: its outward").
+fn check_direction<const D: usize>(what: &str, dir: &[f64]) -> Result<()> {
+    let length = dir.iter().map(|c| c * c).sum::<f64>().sqrt();
+    if dir.len() != D || !(length.is_finite() && length > 0.0) {
+        return Err(SphError::IncompatibleBoundary {
+            boundary: "lifecycle".into(),
+            reason: format!("{what} direction {dir:?} must be a finite, non-zero vector of {D} components"),
+        });
+    }
+    Ok(())
+}
+
 /// Particle `i`'s spacing `(m/ρ0)^{1/D}` (its density where its material is unknown).
-fn spacing<const D: usize>(p: &Particles<D>, materials: &[Box<dyn Material<D>>], i: usize) -> f64 {
+pub(crate) fn spacing<const D: usize>(p: &Particles<D>, materials: &[Box<dyn Material<D>>], i: usize) -> f64 {
     let rho0 = materials.get(p.material()[i]).map_or(p.rho()[i], |m| m.rest_density());
     (p.mass()[i] / rho0).powf(1.0 / D as f64)
 }
@@ -483,17 +496,7 @@ impl<const D: usize> Lifecycle<D> {
             }
         }
         if let Some(n) = inlet.inward {
-            let length = n.norm();
-            if !(length.is_finite() && length > 0.0) {
-                return Err(SphError::IncompatibleBoundary {
-                    boundary: "lifecycle".into(),
-                    reason: format!(
-                        "inlet `{}`: its inward direction {:?} must be a finite, non-zero vector",
-                        inlet.name,
-                        n.as_slice()
-                    ),
-                });
-            }
+            check_direction::<D>(&format!("inlet `{}`: its inward", inlet.name), n.as_slice())?;
             // A reversible inlet may start with its flow running back.
             return Ok(());
         }
@@ -947,16 +950,7 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
                 return Err(SphError::Empty(format!("outlet `{}` (group {g}) has no killer particles", outlet.name)));
             }
             if let Some(dir) = &outlet.outward {
-                let length = dir.iter().map(|c| c * c).sum::<f64>().sqrt();
-                if dir.len() != D || !(length.is_finite() && length > 0.0) {
-                    return Err(SphError::IncompatibleBoundary {
-                        boundary: "lifecycle".into(),
-                        reason: format!(
-                            "outlet `{}`: its outward direction {dir:?} must be a finite, non-zero vector of {D} components",
-                            outlet.name
-                        ),
-                    });
-                }
+                check_direction::<D>(&format!("outlet `{}`: its outward", outlet.name), dir)?;
             }
         }
         for i in particles.alive_indices() {

@@ -229,8 +229,7 @@ impl<const D: usize> Boundary<D> for Planes<D> {
                     if let Some(k) = self.deaths.iter().position(|d| d.passed(&x)) {
                         self.kills.push((i, k));
                     } else if !self.births.is_empty() {
-                        let rho0 = ctx.materials.get(p.material()[i]).map_or(p.rho()[i], |m| m.rest_density());
-                        let half = 0.5 * (p.mass()[i] / rho0).powf(1.0 / D as f64);
+                        let half = 0.5 * crate::lifecycle::spacing(p, ctx.materials, i);
                         if let Some(k) = self.births.iter().position(|b| (x - b.point).dot(&b.normal) < -half) {
                             self.backflow.push((i, k));
                         }
