@@ -13,6 +13,12 @@
 //! the velocity gradient at the geometric cylinder need not carry the whole friction there; not
 //! yet measured term by term).
 //!
+//! The ring pipe's wall shear against `4 μ Q/(π R³)` of its measured flow rate, 10 and 20
+//! across (those two pipes started from Poiseuille's profile): the ring pipe carries more flow
+//! than Poiseuille's for the same wall shear (its no-slip surface sits a little outside the
+//! cylinder), by an amount that falls as the square of the spacing; 20 across it is within the
+//! 3 % the hemodynamics issue asks.
+//!
 //! In the ring pipe, a reversing Womersley flow (α = 2, the oscillating force five times the
 //! mean): the wall shear's mean, first-harmonic amplitude and phase against the analytic
 //! `−μ ∂u/∂r` at the wall (bounds 5 % and 10°), its OSI printed beside the exact one.
@@ -204,6 +210,53 @@ fn a_packed_pipe_is_closer_to_poiseuille_than_the_lattice() {
     assert!(packed.1 < lattice.1 && packed.2 < lattice.2, "packed {packed:?} against lattice {lattice:?}");
 }
 
+/// The ring pipe `across` spacings wide, 12 spacings long, started from Poiseuille's profile
+/// and run to t = 2 (what the start leaves off the SPH steady state decays as
+/// `exp(−5.78 ν t / R²)`, 1e-2 by then); returns (wall shear over `ρ F R/2`, wall shear over
+/// `4 μ Q/(π R³)`, Q over Poiseuille's `π F R⁴/(8ν)`).
+fn ring_pipe_at(across: usize) -> (f64, f64, f64) {
+    let dx = 2.0 * R / across as f64;
+    let lx = 12.0 * dx;
+    let axis = Vector::<3>::x();
+    let pipe = pipe_rings(Vector::<3>::zeros(), axis, R, lx, dx, 3).unwrap();
+    let init = |s: &Sample<3>| ParticleInit::new(s.pos, s.volume, 1.0, dx);
+    let fluid = pipe.fluid.iter().map(|s| init(s).with_velocity(axis * exact(radius(&s.pos))));
+    let inits = fluid.chain(pipe.wall.iter().map(|s| init(s).with_status(LifeStatus::Wall)));
+    let mut sim = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
+        .material(NewtonianFluid::new(1.0, 10.0, NU).unwrap())
+        .boundary(Periodic::along(0, 0.0, lx).unwrap())
+        .params(SolverParams { body_force: axis * F, ..Default::default() })
+        .build()
+        .unwrap();
+    sim.run_until(2.0).unwrap();
+    assert_eq!(sim.fluid_outside(|x| radius(x) < R + 0.5 * dx), 0, "{across} across: fluid through the wall");
+    let sites = cylinder_sites_along(lx, dx);
+    let tau: Vec<f64> = sim.wall_shears(&sites, 3.0 * dx).iter().map(|s| s.expect("a fit").stress[0]).collect();
+    let mean = tau.iter().sum::<f64>() / tau.len() as f64;
+    let q = sim.flux(&Section::new(axis * (0.5 * lx), axis, R + dx).unwrap());
+    let pi = std::f64::consts::PI;
+    (mean / (F * R / 2.0), mean / (4.0 * NU * q / (pi * R.powi(3))), q / (pi * F * R.powi(4) / (8.0 * NU)))
+}
+
+#[test]
+fn the_ring_pipes_wall_shear_converges_to_that_of_its_flow_rate() {
+    let [coarse, fine] = [10, 20].map(|across| {
+        let (balance, from_q, q) = ring_pipe_at(across);
+        eprintln!(
+            "ring pipe {across} across: wall shear {:+.2} % of ρFR/2, {:+.2} % of 4μQ/πR³; Q {:+.2} % of Poiseuille's",
+            100.0 * (balance - 1.0),
+            100.0 * (from_q - 1.0),
+            100.0 * (q - 1.0)
+        );
+        assert!((balance - 1.0).abs() < 0.01, "{across} across: wall shear {balance} of the force balance");
+        from_q - 1.0
+    });
+    assert!(fine.abs() < 0.03, "20 across: wall shear {:+.2} % of 4μQ/πR³", 100.0 * fine);
+    // First order in the spacing would halve the error; the slip of a smooth wall's mirrored
+    // velocities goes as its square.
+    assert!(fine.abs() < 0.4 * coarse.abs(), "10 → 20 across: {coarse:.4} → {fine:.4}");
+}
+
 #[test]
 fn womersley_flow_in_the_packed_and_the_lattice_pipe() {
     // α = R √(ω/ν) = 2; the oscillating force as large as the mean.
@@ -257,9 +310,15 @@ fn bin_error(sim: &Simulation<3, QuinticSpline>, exact: &Womersley) -> f64 {
 
 /// 64 wall shear sites on the cylinder, at four stations along the axis.
 fn cylinder_sites() -> Vec<WallSite<3>> {
+    cylinder_sites_along(LX, DX)
+}
+
+/// 64 wall shear sites on the cylinder of a pipe `lx` long of spacing `dx`, at four stations
+/// along the axis.
+fn cylinder_sites_along(lx: f64, dx: f64) -> Vec<WallSite<3>> {
     (0..64)
         .map(|k| {
-            let (x, th) = ((k / 16) as f64 * 0.25 * LX + 0.1 * DX, (k % 16) as f64 * std::f64::consts::PI / 8.0);
+            let (x, th) = ((k / 16) as f64 * 0.25 * lx + 0.1 * dx, (k % 16) as f64 * std::f64::consts::PI / 8.0);
             let out = Vector::<3>::new(0.0, th.cos(), th.sin());
             WallSite::new(Vector::<3>::new(x, 0.0, 0.0) + out * R, -out).unwrap()
         })
