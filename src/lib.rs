@@ -54,9 +54,9 @@ pub use neighbour::{BruteForce, CellList, KdTreeSearch, NeighbourList, Neighbour
 pub use particles::{ParticleFields, ParticleInit, Particles};
 pub use solver::{
     ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, GridAverage, HourglassControl,
-    MorrisViscosity, NearWallAverage, OptionalTerm, ParticleShifting, RegionAverage, RepulsionStrength, Resume,
-    Section, ShepardFilter, Simulation, SimulationBuilder, SolverParams, SummationDensity, Terms, Timings,
-    WallContinuity, WallRepulsion, WallShear, WallShearAverage, WallSite, WallViscosity,
+    MorrisViscosity, NearWallAverage, OpenBoundaryPressure, OptionalTerm, ParticleShifting, RegionAverage,
+    RepulsionStrength, Resume, Section, ShepardFilter, Simulation, SimulationBuilder, SolverParams, SummationDensity,
+    Terms, Timings, WallContinuity, WallRepulsion, WallShear, WallShearAverage, WallSite, WallViscosity,
 };
 pub use status::LifeStatus;
 pub use terms::{PairContext, PairForce, PairGeometry};

@@ -7,18 +7,24 @@
 //! re-enters through both, every particle created or deleted is in the counters, the fluid
 //! between them keeps its particle count from one period to the next, no two particles pair up,
 //! none goes through the walls, and the flow rate at mid-length follows the channel's Womersley
-//! solution for the pressure difference (5 % of its amplitude, 10°). The fluid starts with the
-//! periodic Womersley profile at the density of P0, the zones past the killers with two rows of
-//! dying particles.
+//! solution for the pressure difference (2 % of its amplitude, 5°; the issue asks 5 % and 10°),
+//! and the pressure drop over the middle half within 3 % of the prescribed. The fluid starts
+//! with the periodic Womersley profile at the density of P0, the zones past the killers with
+//! two rows of dying particles.
+//!
+//! The run has `OpenBoundaryPressure` (the difference form of the pressure gradient for the
+//! adults beside the zones) and `ParticleShifting`.
 //!
 //! Measured (`cargo test --release --test reversing_flow -- --nocapture`): flow amplitude
-//! −3.50 %, phase +5.8°; the pressure drop over the middle half 0.926 of the prescribed one
-//! (the rest is lost in a layer a kernel support wide beside each zone, in proportion to the
-//! absolute pressure there); 362 and 296 particles started at the zones' far sides as fluid came
-//! back in; 480 and 474 adults between the outlets after one and two periods; closest pair
-//! 0.499 spacings. Without the zone's acoustic velocity jump the drop was 0.834 and the flow
-//! −9.2 %; with copies allowed on top of a zone's slower particles two particles met at 0.001
-//! spacings; at P0 = 0 the left zone emptied in the first period's tension and the flow stopped.
+//! −0.08 %, phase +0.2°; the pressure drop over the middle half 1.013 of the prescribed one;
+//! 286 and 326 particles started at the zones' far sides as fluid came back in; 480 and 482
+//! adults between the outlets after one and two periods; closest pair 0.494 spacings. With the
+//! symmetric pressure term everywhere and no shifting: −3.50 %, +5.8°, drop 0.926 (the rest
+//! lost in a layer a kernel support wide beside each zone, in proportion to the absolute
+//! pressure there). Without the zone's acoustic velocity jump (and without the two terms) the
+//! drop was 0.834 and the flow −9.2 %; with copies allowed on top of a zone's slower particles
+//! two particles met at 0.001 spacings; at P0 = 0 the left zone emptied in the first period's
+//! tension and the flow stopped.
 //!
 //! **Inlets** (`Inlet::reversible`): the inlet prescribes the channel's Womersley profile for
 //! `Q(t) = Q0 + Q1 cos ωt` with Q0 = 0.2, Q1 = 0.4 (the fluid flows back out through it a third
@@ -36,7 +42,10 @@
 use std::sync::{Arc, Mutex};
 
 use sphkit::nalgebra::Complex;
-use sphkit::{DensityDiffusion, LifeStatus, ParticleInit, Particles, Section, Simulation, SimulationBuilder, Vector};
+use sphkit::{
+    DensityDiffusion, LifeStatus, OpenBoundaryPressure, ParticleInit, ParticleShifting, Particles, Section, Simulation,
+    SimulationBuilder, Vector,
+};
 use sphkit_boundaries::profiles::{self, Womersley, WomersleyGeometry};
 use sphkit_boundaries::{Inlet, Lifecycle, LifecycleStats, Outlet};
 use sphkit_geometry::{Channel, Opening, Resolution};
@@ -215,6 +224,8 @@ fn build_outlets() -> Run {
         .material(NewtonianFluid::new(1.0, C0, NU).unwrap())
         .boundary(lifecycle)
         .term(DensityDiffusion { delta: 0.1 })
+        .term(OpenBoundaryPressure)
+        .term(ParticleShifting::default())
         .build()
         .unwrap();
     (sim, stats)
@@ -289,8 +300,13 @@ fn fluid_leaves_and_comes_back_through_reversible_outlets() {
     // Pairing (the instability of particles created on top of others) puts two particles a
     // small fraction of a spacing apart; a flowing lattice keeps them about half a spacing.
     assert!(closest > 0.4 * DX, "two particles {:.3} dx apart", closest / DX);
-    assert!(amplitude.abs() < 0.05, "flow amplitude {:.2} % off Womersley's", 100.0 * amplitude);
-    assert!(phase.abs() < 10.0, "flow {phase:.1}° off Womersley's phase");
+    // The issue's bounds are 5 % and 10°; the difference form of the pressure gradient beside
+    // the zones (`OpenBoundaryPressure`) took the flow from −3.5 % and +5.8° to within 0.1 % and
+    // 0.2°, and the pressure drop from 0.926 of the prescribed to 1.013.
+    assert!(amplitude.abs() < 0.02, "flow amplitude {:.2} % off Womersley's", 100.0 * amplitude);
+    assert!(phase.abs() < 5.0, "flow {phase:.1}° off Womersley's phase");
+    let drop = harmonic(&drop).1.norm() / (0.5 * P);
+    assert!((drop - 1.0).abs() < 0.03, "pressure drop over the middle half {drop:.4} of the prescribed");
 }
 
 #[test]

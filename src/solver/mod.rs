@@ -40,8 +40,8 @@ mod wall_shear;
 
 pub use params::{
     ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, HourglassControl, MorrisViscosity,
-    OptionalTerm, ParticleShifting, RepulsionStrength, ShepardFilter, SolverParams, SummationDensity, Terms,
-    WallContinuity, WallRepulsion, WallViscosity,
+    OpenBoundaryPressure, OptionalTerm, ParticleShifting, RepulsionStrength, ShepardFilter, SolverParams,
+    SummationDensity, Terms, WallContinuity, WallRepulsion, WallViscosity,
 };
 pub use probes::{GridAverage, NearWallAverage, RegionAverage, Section};
 pub use sampled::Resume;

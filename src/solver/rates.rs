@@ -15,8 +15,9 @@ use crate::status::LifeStatus;
 use crate::terms::adami_wall::FluidSums;
 use crate::terms::velocity_gradient::{correction_matrix, velocity_gradient, SolidOnly};
 use crate::terms::{
-    continuity, delta_sph, fluid_solid, hourglass, morris_viscosity, pressure, ArtificialViscosity, MatInfo,
-    MorrisViscosity, PairContext, PairForce, PairGeometry, WallRepulsion,
+    continuity, delta_sph, fluid_solid, hourglass, morris_viscosity, open_boundary_pressure, pressure,
+    ArtificialViscosity, MatInfo, MorrisViscosity, OpenBoundaryPressure, PairContext, PairForce, PairGeometry,
+    WallRepulsion,
 };
 
 /// Cuts the named fields of a [`FluidPass`] to the store's length `n`: one bounds check per
@@ -168,6 +169,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let av = self.terms.artificial_viscosity;
         let lj = self.terms.wall_repulsion;
         let morris = self.terms.morris_viscosity;
+        let open_pressure = self.terms.open_boundary_pressure.is_some();
         let var_mu = mat.iter().any(|m| m.variable_mu);
         // The solids' terms, where there are solids.
         let a_s = self.terms.artificial_stress.filter(|_| any_solid);
@@ -248,7 +250,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             let walls_only = |i: usize| status[i] == LifeStatus::Wall;
             let ranges = repulsion_ranges::<D>(&mut self.repulsion_range, lj, mass, rho, walls_only);
             let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
-            let terms = FluidTerms { g, repulsion: lj, ranges, av, morris, mu: &[], per_pair, user };
+            let terms = FluidTerms { g, repulsion: lj, ranges, av, morris, mu: &[], per_pair, open_pressure, user };
             fp.accelerations(f.acc, one_material, alive, fixed, &terms, vel, prs, pr);
             for (&i, (_, _, own)) in walls.iter().zip(values.iter()) {
                 f.vel[i as usize] = *own;
@@ -403,7 +405,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         // Momentum: the sum of the pair terms, plus the body force.
         if !any_tau {
             let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
-            let terms = FluidTerms { g, repulsion: lj, ranges, av, morris, mu, per_pair, user };
+            let terms = FluidTerms { g, repulsion: lj, ranges, av, morris, mu, per_pair, open_pressure, user };
             fp.accelerations(f.acc, one_material, alive, fixed, &terms, seen, prs, pr);
             return;
         }
@@ -421,6 +423,10 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             // Particle spacing of the artificial stress's f_ij = W(r)/W(Δp).
             let dp_i = if a_s.is_some() { (mass[i] / mi.rho0).powf(1.0 / D as f64) } else { 0.0 };
             let mut a = g;
+            let open = open_pressure
+                && status[i] == LifeStatus::Adult
+                && !solid_i
+                && nl.of(i).any(|j| OpenBoundaryPressure::is_open_boundary(status[j as usize]));
             for j in nl.of(i) {
                 let j = j as usize;
                 if status[j].is_marker() {
@@ -483,7 +489,11 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                     let p_f = if solid_i { pr[j] } else { pr[i] };
                     a += fluid_solid::traction(&pg, p_f, mass[i] / ri, mj / rj, mass[i]);
                 } else {
-                    a += pressure::pressure(&pg, mj, prs_i, prs[j]);
+                    a += if open {
+                        open_boundary_pressure::difference(&pg, mj, pr[i], pr[j], ri, rj)
+                    } else {
+                        pressure::pressure(&pg, mj, prs_i, prs[j])
+                    };
                     if any_tau {
                         a += pressure::extra_stress(&pg, mj, &s_i, &tau[j]);
                     }
@@ -622,6 +632,10 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
         let hi = h[i];
         let fluid_i = status[i].is_fluid_like();
         let mut a = terms.g;
+        // Beside an open boundary, the difference form (`open_boundary_pressure`).
+        let open = terms.open_pressure
+            && status[i] == LifeStatus::Adult
+            && self.nl.of(i).any(|j| OpenBoundaryPressure::is_open_boundary(status[j as usize]));
         for j in self.nl.of(i) {
             let j = j as usize;
             let sj = status[j];
@@ -644,7 +658,11 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
             }
             let v_ij =
                 if terms.per_pair && sj == LifeStatus::Wall && fluid_i { (vi - vel[j]) * 2.0 } else { vi - seen[j] };
-            a += pressure::pressure(&pg, mj, prs_i, prs[j]);
+            if open {
+                a += open_boundary_pressure::difference(&pg, mj, pr[i], pr[j], ri, rj);
+            } else {
+                a += pressure::pressure(&pg, mj, prs_i, prs[j]);
+            }
             if let Some(morris) = terms.morris {
                 let mu_sum = if terms.mu.is_empty() {
                     morris_viscosity::pair_viscosity(mi.mu, mjm.mu, false, false)
@@ -751,6 +769,8 @@ struct FluidTerms<'a, const D: usize> {
     /// Each particle's viscosity where a material's varies (empty otherwise).
     mu: &'a [f64],
     per_pair: bool,
+    /// The difference form of the pressure gradient beside open boundaries.
+    open_pressure: bool,
     user: &'a [Box<dyn PairForce<D>>],
 }
 

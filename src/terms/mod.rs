@@ -12,6 +12,8 @@
 //! * [`adami_wall`]: wall dummy pressure and velocity of Adami, Hu & Adams (2012)
 //!   ([`WallViscosity`]), computed before the pair sums;
 //! * [`pressure`]: the symmetric stress gradient `Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j²)·∇_i W_ij`;
+//! * [`open_boundary_pressure`]: its difference form beside open boundaries
+//!   ([`OpenBoundaryPressure`]);
 //! * [`fluid_solid`]: the traction across a fluid–solid interface;
 //! * [`morris_viscosity`]: laminar viscosity of Morris, Fox & Zhu (1997) ([`MorrisViscosity`]);
 //! * [`artificial_viscosity`]: Monaghan (1992) ([`ArtificialViscosity`]);
@@ -41,6 +43,7 @@ pub mod density_reinitialisation;
 pub mod fluid_solid;
 pub mod hourglass;
 pub mod morris_viscosity;
+pub mod open_boundary_pressure;
 pub mod particle_shifting;
 pub mod pressure;
 pub mod set;
@@ -55,6 +58,7 @@ pub use delta_sph::DensityDiffusion;
 pub use density_reinitialisation::{ShepardFilter, SummationDensity};
 pub use hourglass::HourglassControl;
 pub use morris_viscosity::MorrisViscosity;
+pub use open_boundary_pressure::OpenBoundaryPressure;
 pub use particle_shifting::ParticleShifting;
 pub use set::{OptionalTerm, Terms};
 pub use velocity_gradient::GradientCorrection;

@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{
     ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, HourglassControl, MorrisViscosity,
-    ParticleShifting, ShepardFilter, SummationDensity, WallRepulsion,
+    OpenBoundaryPressure, ParticleShifting, ShepardFilter, SummationDensity, WallRepulsion,
 };
 use crate::error::Result;
 
@@ -44,6 +44,9 @@ pub struct Terms {
     pub(crate) summation_density: Option<SummationDensity>,
     pub(crate) gradient_correction: Option<GradientCorrection>,
     pub(crate) morris_viscosity: Option<MorrisViscosity>,
+    /// Absent from checkpoints written before the term existed: those runs had none.
+    #[serde(default)]
+    pub(crate) open_boundary_pressure: Option<OpenBoundaryPressure>,
 }
 
 impl Default for Terms {
@@ -66,6 +69,7 @@ impl Terms {
             summation_density: None,
             gradient_correction: None,
             morris_viscosity: None,
+            open_boundary_pressure: None,
         }
     }
 
@@ -105,7 +109,8 @@ impl Terms {
         check(&self.shepard_filter)?;
         check(&self.summation_density)?;
         check(&self.gradient_correction)?;
-        check(&self.morris_viscosity)
+        check(&self.morris_viscosity)?;
+        check(&self.open_boundary_pressure)
     }
 }
 
@@ -154,4 +159,5 @@ optional_term!(
     SummationDensity => summation_density,
     GradientCorrection => gradient_correction,
     MorrisViscosity => morris_viscosity,
+    OpenBoundaryPressure => open_boundary_pressure,
 );
