@@ -60,9 +60,10 @@ struct Args {
     windkessel: bool,
     /// Reversible outlets: each outlet keeps a buffer zone of blood a kernel support deep past
     /// its killers, moving with the blood, through which blood may also flow back in (the
-    /// paper's outlets only delete). At 0 Pa they pass what comes in; with --windkessel they do
-    /// not yet help: the RCRs' diastolic pressure still puts the blood in tension at the 7.5 kPa
-    /// gauge, and at a 5 kPa gauge the zones clog (docs/validation.md).
+    /// paper's outlets only delete), with particle shifting for the blood beside them. At 0 Pa
+    /// they pass what comes in; with --windkessel more of the RCRs' pressure reaches the apex
+    /// (±457 Pa against ±306 with the paper's outlets), still short of the RCRs' ±1.4–1.9 kPa
+    /// (docs/validation.md).
     #[arg(long)]
     reversible_outlets: bool,
     /// Heartbeats after the filling; the last is the one reported, and with two or more each

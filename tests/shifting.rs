@@ -66,3 +66,40 @@ fn shifted_particles_take_the_velocity_of_their_new_place() {
     assert!(plain > 1e-6, "uncorrected misfit {plain:.3e}");
     assert!(carried < 0.1 * plain, "velocity misfit {carried:.3e} with the correction, {plain:.3e} without");
 }
+
+/// Shifting restricted to the adults beside outlets moves nobody in a box without one:
+/// the run is bitwise the one without shifting (a free surface elsewhere is left alone), while
+/// shifting everywhere moves the disordered particles.
+#[test]
+fn shifting_beside_outlets_only_leaves_a_box_without_them_alone() {
+    let n = 16;
+    let dx = 1.0 / n as f64;
+    let run = |shifting: Option<ParticleShifting>| {
+        let inits =
+            lattice(Vector::<2>::zeros(), Vector::<2>::new(1.0, 1.0), dx).into_iter().enumerate().map(|(k, x)| {
+                let k = k as f64;
+                let x = x + Vector::<2>::new((k * 12.9898).sin(), (k * 78.233).sin()) * (0.2 * dx);
+                let x = Vector::<2>::new(x[0].rem_euclid(1.0), x[1].rem_euclid(1.0));
+                ParticleInit::new(x, dx * dx, 1.0, dx).with_velocity(flow(&x))
+            });
+        let builder = SimulationBuilder::new(Particles::from_inits(inits).unwrap(), QuinticSpline)
+            .material(NewtonianFluid::new(1.0, 10.0, 0.0).unwrap())
+            .boundary(Periodic::all(Vector::<2>::zeros(), Vector::<2>::new(1.0, 1.0)).unwrap());
+        let mut sim = match shifting {
+            Some(s) => builder.term(s),
+            None => builder,
+        }
+        .build()
+        .unwrap();
+        for _ in 0..10 {
+            sim.step_with(2e-4).unwrap();
+        }
+        let p = sim.particles();
+        p.alive_indices().flat_map(|i| [p.pos()[i][0].to_bits(), p.pos()[i][1].to_bits()]).collect::<Vec<u64>>()
+    };
+    let none = run(None);
+    let beside = run(Some(ParticleShifting { only_beside_outlets: true, ..Default::default() }));
+    let everywhere = run(Some(ParticleShifting::default()));
+    assert_eq!(beside, none, "shifting beside outlets moved a particle in a box without any");
+    assert_ne!(everywhere, none, "shifting everywhere should move the disordered particles");
+}

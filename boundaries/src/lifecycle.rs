@@ -326,11 +326,12 @@ impl Outlet {
     /// outside is, to place the copies. A buffer that has emptied (the flow reversed before any
     /// fluid reached the outlet) has nothing to draw from.
     ///
-    /// At a raised pressure, give the run [`sphkit::OpenBoundaryPressure`] and
-    /// [`sphkit::ParticleShifting`]: with the symmetric pressure term alone the fluid beside the
-    /// zone loses part of the pressure the zone carries, in proportion to it (a channel at
-    /// 2.5 ± 2 kept 0.926 of its pressure drop and had its flow 3.5 % low; with both terms
-    /// 1.013 and 0.1 %; `docs/validation.md`).
+    /// At a raised pressure, give the run [`sphkit::ParticleShifting`] (everywhere, or
+    /// [`only_beside_outlets`](sphkit::ParticleShifting::only_beside_outlets) where a free
+    /// surface is elsewhere) and, away from curved walls, [`sphkit::OpenBoundaryPressure`]: with
+    /// the symmetric pressure term alone the fluid beside the zone loses part of the pressure the
+    /// zone carries, in proportion to it (a channel at 2.5 ± 2 kept 0.926 of its pressure drop
+    /// and had its flow 3.5 % low; with both terms 1.013 and 0.1 %; `docs/validation.md`).
     pub fn reversible<const D: usize>(mut self, outward: Vector<D>) -> Self {
         self.outward = Some(outward.iter().copied().collect());
         self.follows_fluid = true;

@@ -789,6 +789,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             if !alive[i] || fixed[i] || status[i] != LifeStatus::Adult || mat[material[i]].solid {
                 return;
             }
+            if s.only_beside_outlets && !nl.of(i).any(|j| OpenBoundaryPressure::is_outlet(status[j as usize])) {
+                return;
+            }
             let dx = (mass[i] / rho[i]).powf(1.0 / D as f64);
             let w_ref = kernel.w(dx, h[i]);
             let mut grad_c = Vector::<D>::zeros();

@@ -426,7 +426,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             let open = open_pressure
                 && status[i] == LifeStatus::Adult
                 && !solid_i
-                && nl.of(i).any(|j| OpenBoundaryPressure::is_open_boundary(status[j as usize]));
+                && nl.of(i).any(|j| OpenBoundaryPressure::is_outlet(status[j as usize]));
             for j in nl.of(i) {
                 let j = j as usize;
                 if status[j].is_marker() {
@@ -632,10 +632,10 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
         let hi = h[i];
         let fluid_i = status[i].is_fluid_like();
         let mut a = terms.g;
-        // Beside an open boundary, the difference form (`open_boundary_pressure`).
+        // Beside an outlet, the difference form (`open_boundary_pressure`).
         let open = terms.open_pressure
             && status[i] == LifeStatus::Adult
-            && self.nl.of(i).any(|j| OpenBoundaryPressure::is_open_boundary(status[j as usize]));
+            && self.nl.of(i).any(|j| OpenBoundaryPressure::is_outlet(status[j as usize]));
         for j in self.nl.of(i) {
             let j = j as usize;
             let sj = status[j];
@@ -769,7 +769,7 @@ struct FluidTerms<'a, const D: usize> {
     /// Each particle's viscosity where a material's varies (empty otherwise).
     mu: &'a [f64],
     per_pair: bool,
-    /// The difference form of the pressure gradient beside open boundaries.
+    /// The difference form of the pressure gradient beside outlets.
     open_pressure: bool,
     user: &'a [Box<dyn PairForce<D>>],
 }

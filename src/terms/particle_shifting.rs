@@ -15,8 +15,8 @@ use crate::error::{check_non_negative, check_positive, Result};
 /// Each particle's density changes by what the shift does to its kernel sum,
 /// `Δρ_i = Σ_j m_j [W(|r_ij + δr_i − δr_j|) − W(|r_ij|)]`, as the continuity equation changes it
 /// when the flow moves the particles; without it a closed cavity gained 0.75 % of mean density
-/// per L/U. Interior adults only (neighbours adults and walls), and not with
-/// [`crate::SummationDensity`], whose density follows the kernel sum already. Not for
+/// per L/U. Every fluid adult, or only those beside outlets ([`Self::only_beside_outlets`]); not
+/// with [`crate::SummationDensity`], whose density follows the kernel sum already. Not for
 /// free surfaces, where it would push particles out.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ParticleShifting {
@@ -38,11 +38,18 @@ pub struct ParticleShifting {
     /// flow blew up (t = 4 h/U at Re 400).
     #[serde(default)]
     pub correct_velocity: bool,
+    /// Shift only the adults beside an outlet (a dying neighbour, as
+    /// [`crate::OpenBoundaryPressure`] judges it): they keep the fluid ordered against the
+    /// outlet's particles, which do not answer the pressure term, so that the gap between them
+    /// and the adults does not hold a pressure drop; a run with a free surface elsewhere (a
+    /// vessel being filled) is not pushed out at it.
+    #[serde(default)]
+    pub only_beside_outlets: bool,
 }
 
 impl Default for ParticleShifting {
     fn default() -> Self {
-        Self { a: 4.0, r: 0.2, n: 4, max_shift: 0.05, correct_velocity: false }
+        Self { a: 4.0, r: 0.2, n: 4, max_shift: 0.05, correct_velocity: false, only_beside_outlets: false }
     }
 }
 

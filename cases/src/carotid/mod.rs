@@ -395,7 +395,9 @@ pub struct Config {
     /// (see docs/validation.md, "Carotid: several beats and Windkessel outlets").
     pub windkessel: bool,
     /// Reversible outlets ([`sphkit_boundaries::Outlet::reversible`]): a buffer zone a kernel
-    /// support deep past each outlet's killers, through which blood may also flow back in.
+    /// support deep past each outlet's killers, through which blood may also flow back in; the
+    /// blood beside them is kept ordered by particle shifting
+    /// ([`sphkit::ParticleShifting::only_beside_outlets`]).
     pub reversible_outlets: bool,
     /// A shear-thinning viscosity law for the blood (its SI values hold in g, mm, s: 1 Pa·s is
     /// 1 g/(mm·s)); `None`: Newtonian, [`MU`].
@@ -671,6 +673,12 @@ pub fn build_in(
         .boundary(lc)
         .term(sphkit::ShepardFilter { every: (20.0 * speeds).round() as u64 })
         .term(sphkit::WallRepulsion { strength: sphkit::RepulsionStrength::Absolute(PEAK * PEAK), cutoff: 1.0 });
+    if cfg.reversible_outlets {
+        // Keeps the blood beside the zones ordered against particles that do not answer the
+        // pressure term (a gap there holds a drop in proportion to the pressure); beside the
+        // outlets only, so the filling's front is not pushed out.
+        builder = builder.term(sphkit::ParticleShifting { only_beside_outlets: true, ..Default::default() });
+    }
     if cfg.elastic_wall {
         builder = builder.material(JaumannElastic::new(WALL_RHO, WALL_E, WALL_NU)?.with_damping(cfg.wall_damping)?);
     }
