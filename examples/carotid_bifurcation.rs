@@ -286,7 +286,19 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         println!("  cycle-to-cycle change of the outlet volumes, last beat against the one before: {text}");
     }
     println!("{}", record::inlet_report(&sim, &stats));
-    println!("{}", record.shear_report(&geo).0);
+    let (shear_line, near_probes) = record.shear_report(&geo);
+    println!("{shear_line}");
+    // The summary figures: TAWSS at the bulb and the apex, OSI at the bulb.
+    let at = |name: &str| near_probes.iter().find(|p| p.0 == name).map_or((None, None), |p| (p.1, p.2));
+    let show = |v: Option<f64>, d: usize| v.map_or("n/a".to_string(), |v| format!("{v:.d$}"));
+    let ((bulb_t, bulb_o), (apex_t, _)) = (at("bulb"), at("apex"));
+    let shear_text = format!(
+        "TAWSS bulb {} Pa, apex {} Pa, OSI bulb {}{}",
+        show(bulb_t, 2),
+        show(apex_t, 2),
+        show(bulb_o, 3),
+        if record.shear_resolved() { "" } else { " (not resolved at this dx)" }
+    );
     // The checks: no blood through the wall, flow out of every outlet, blood at the apex.
     let ok = leaked == 0 && volumes.iter().all(|&v| v > 0.0) && !pressure.is_empty();
     let split: Vec<String> =
@@ -296,7 +308,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     let files: Vec<String> = progress.systole_fig.iter().chain(&written).map(|p| p.display().to_string()).collect();
     println!("  figures and CSV: {}", files.join(", "));
     println!(
-        "carotid_bifurcation: particles {}, {} split {}, peak bifurcation pressure {peak} Pa{}, {leaked} fluid particles left the vessel{}",
+        "carotid_bifurcation: particles {}, {} split {}, peak bifurcation pressure {peak} Pa, {shear_text}{}, {leaked} fluid particles left the vessel{}",
         sim.particles().n_alive(),
         names.join(":"),
         split.join(":"),

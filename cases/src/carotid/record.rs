@@ -196,10 +196,8 @@ impl Record {
         let show = |v: Option<f64>, d: usize| v.map_or("n/a".to_string(), |v| format!("{v:.d$}"));
         let parts: Vec<String> =
             near.iter().map(|(n, t, o)| format!("{n} {} Pa / {}", show(*t, 2), show(*o, 3))).collect();
-        // The fit needs the near-wall profile to span several of its radii: with the radius more
-        // than half the CCA's, the shear is the vessel's noise, not its flow.
         let fit = SHEAR_RADIUS * self.dx;
-        let caveat = if fit > 0.5 * super::R_CCA {
+        let caveat = if !self.shear_resolved() {
             format!("NOT RESOLVED: fit radius {fit:.2} mm against the CCA radius {} mm; use --full", super::R_CCA)
         } else {
             "a lattice wall reads low, docs/validation.md".to_string()
@@ -210,6 +208,13 @@ impl Record {
             parts.join("; ")
         );
         (line, near)
+    }
+
+    /// Whether the wall shear fit resolves the vessel: the fit needs the near-wall profile to
+    /// span several of its radii, and with the radius more than half the CCA's the shear is the
+    /// vessel's noise, not its flow.
+    pub fn shear_resolved(&self) -> bool {
+        SHEAR_RADIUS * self.dx <= 0.5 * super::R_CCA
     }
 
     /// The outputs of the recorded beat (after the filling time).
