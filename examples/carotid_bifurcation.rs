@@ -288,17 +288,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
     println!("{}", record::inlet_report(&sim, &stats));
     let (shear_line, near_probes) = record.shear_report(&geo);
     println!("{shear_line}");
-    // The summary figures: TAWSS at the bulb and the apex, OSI at the bulb.
-    let at = |name: &str| near_probes.iter().find(|p| p.0 == name).map_or((None, None), |p| (p.1, p.2));
-    let show = |v: Option<f64>, d: usize| v.map_or("n/a".to_string(), |v| format!("{v:.d$}"));
-    let ((bulb_t, bulb_o), (apex_t, _)) = (at("bulb"), at("apex"));
-    let shear_text = format!(
-        "TAWSS bulb {} Pa, apex {} Pa, OSI bulb {}{}",
-        show(bulb_t, 2),
-        show(apex_t, 2),
-        show(bulb_o, 3),
-        if record.shear_resolved() { "" } else { " (not resolved at this dx)" }
-    );
+    let shear_text = record.shear_summary(&near_probes);
     // The checks: no blood through the wall, flow out of every outlet, blood at the apex.
     let ok = leaked == 0 && volumes.iter().all(|&v| v > 0.0) && !pressure.is_empty();
     let split: Vec<String> =

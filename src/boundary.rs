@@ -107,6 +107,13 @@ pub struct StepContext<'a, const D: usize> {
     /// particle's pressure can give it the density its material's equation of state has for
     /// that pressure ([`Material::density`]), so that the density terms agree with it.
     pub materials: &'a [Box<dyn Material<D>>],
+    /// Pressures this step's force pass gives walls and mothers (`(slot, p)`) instead of their
+    /// extrapolation from the fluid (Adami et al. 2012), with the density their material's
+    /// equation of state has for it: a pressure-driven inlet's mothers carry the inlet's
+    /// pressure so. Read after [`Boundary::after_neighbour_search`] and emptied before it, so a
+    /// boundary pushes its entries there each step; entries for other particles are ignored,
+    /// and of several for one slot the last pushed holds.
+    pub wall_pressures: &'a mut Vec<(usize, f64)>,
 }
 
 /// A boundary strategy: periodic axes, inflow/outflow, planes, …

@@ -26,7 +26,9 @@ pub(crate) const MAGIC: &[u8; 8] = b"SPHKITCK";
 /// stresses.
 /// Version 4: the optional terms beside the solver parameters ([`crate::Terms`]).
 /// Version 5: the Morris viscous term among them ([`crate::terms::MorrisViscosity`]).
-pub(crate) const VERSION: u32 = 5;
+/// Version 6: the open-boundary pressure term and shifting beside open boundaries among them
+/// ([`crate::OpenBoundaryPressure`], [`crate::ParticleShifting::only_beside`]).
+pub(crate) const VERSION: u32 = 6;
 
 /// CRC-32 (IEEE) of `bytes`: detects every single-bit flip and every burst of up to 32 bits.
 pub(crate) fn crc32(bytes: &[u8]) -> u32 {

@@ -54,7 +54,7 @@ pub use neighbour::{BruteForce, CellList, KdTreeSearch, NeighbourList, Neighbour
 pub use particles::{ParticleFields, ParticleInit, Particles};
 pub use solver::{
     ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, GridAverage, HourglassControl,
-    MorrisViscosity, NearWallAverage, OpenBoundaryPressure, OptionalTerm, ParticleShifting, RegionAverage,
+    MorrisViscosity, NearWallAverage, OpenBoundaryPressure, OpenZones, OptionalTerm, ParticleShifting, RegionAverage,
     RepulsionStrength, Resume, Section, ShepardFilter, Simulation, SimulationBuilder, SolverParams, SummationDensity,
     Terms, Timings, WallContinuity, WallRepulsion, WallShear, WallShearAverage, WallSite, WallViscosity,
 };

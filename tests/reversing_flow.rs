@@ -224,7 +224,7 @@ fn build_outlets() -> Run {
         .material(NewtonianFluid::new(1.0, C0, NU).unwrap())
         .boundary(lifecycle)
         .term(DensityDiffusion { delta: 0.1 })
-        .term(OpenBoundaryPressure)
+        .term(OpenBoundaryPressure::beside_outlets())
         .term(ParticleShifting::default())
         .build()
         .unwrap();

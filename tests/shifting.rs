@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 
 use sphkit::geometry::lattice;
-use sphkit::{ParticleInit, ParticleShifting, Particles, SimulationBuilder, Vector};
+use sphkit::{OpenZones, ParticleInit, ParticleShifting, Particles, SimulationBuilder, Vector};
 use sphkit_boundaries::Periodic;
 use sphkit_kernels::QuinticSpline;
 use sphkit_materials::NewtonianFluid;
@@ -98,7 +98,7 @@ fn shifting_beside_outlets_only_leaves_a_box_without_them_alone() {
         p.alive_indices().flat_map(|i| [p.pos()[i][0].to_bits(), p.pos()[i][1].to_bits()]).collect::<Vec<u64>>()
     };
     let none = run(None);
-    let beside = run(Some(ParticleShifting { only_beside_outlets: true, ..Default::default() }));
+    let beside = run(Some(ParticleShifting { only_beside: Some(OpenZones::Outlets), ..Default::default() }));
     let everywhere = run(Some(ParticleShifting::default()));
     assert_eq!(beside, none, "shifting beside outlets moved a particle in a box without any");
     assert_ne!(everywhere, none, "shifting everywhere should move the disordered particles");

@@ -157,7 +157,16 @@ pub struct Inlet<const D: usize> {
     /// The inward direction of an inlet whose prescribed flow may turn back towards its
     /// mothers: see [`Inlet::reversible`].
     pub inward: Option<Vector<D>>,
+    /// The pressure prescribed instead of the velocity, for an inlet made by
+    /// [`Inlet::pressure_driven`].
+    pub pressure: Option<PressureFn>,
+    /// The distance from a mother within which a new-born is in contact with it, if set: see
+    /// [`Inlet::with_contact_radius`]; otherwise the mother's own `support · h`.
+    pub contact: Option<f64>,
 }
+
+/// A pressure prescribed over time, `p(t)`.
+pub type PressureFn = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
 
 /// One outlet: the killers that carry its group tag.
 pub struct Outlet {
@@ -179,7 +188,47 @@ pub struct Outlet {
 impl<const D: usize> Inlet<D> {
     /// An inlet with the given prescribed velocity and fresh-copy density.
     pub fn new(name: &str, velocity: VelocityFn<D>, density: f64) -> Self {
-        Self { name: name.into(), velocity, density, spacing: None, inward: None }
+        Self { name: name.into(), velocity, density, spacing: None, inward: None, pressure: None, contact: None }
+    }
+
+    /// An inlet that prescribes the pressure `p(t)` rather than the velocity: the flow through
+    /// it is what the pressure difference to the outlets drives, as at the inlet of a vessel
+    /// fed from a reservoir or a measured pressure trace.
+    ///
+    /// Each step its new-borns take the density their material's equation of state gives
+    /// `p(t)` ([`sphkit::Material::density`]), so they carry that pressure, and the velocity of
+    /// the adults just ahead of them (their Wendland-weighted mean): the profile across the
+    /// inlet is the one the fluid develops against the walls, not a prescribed one. (Moved by
+    /// the momentum equation instead, the new-borns were pushed back into the mothers and the
+    /// gradient fell to 0.31 of what the difference drives.) The mothers show the fluid the
+    /// weighted mean velocity of their fluid neighbours, so that they drag on nothing, and carry
+    /// the inlet's pressure ([`sphkit::StepContext::wall_pressures`]) in place of the
+    /// extrapolation from the fluid that walls take: the fluid sees the inlet's pressure over
+    /// its whole support behind it, as it would see a reservoir's. A copy starts with its
+    /// original's velocity.
+    ///
+    /// Give the mothers the fluid's smoothing length and judge contact with
+    /// [`Inlet::with_contact_radius`], and give the run
+    /// [`sphkit::OpenBoundaryPressure::beside_inlets_and_outlets`] with
+    /// [`sphkit::ParticleShifting`] [`only_beside`](sphkit::ParticleShifting::only_beside)
+    /// [`sphkit::OpenZones::InletsAndOutlets`]: with the symmetric pressure term alone a 2D
+    /// channel at `p_in` = 3.2 lost a fifth of it in a jump at the new-borns' front (gradient
+    /// 0.642 of 0.80), with both 1.6 % (`tests/pressure_inlet.rs`, `docs/validation.md`).
+    ///
+    /// The flow must go on out of the inlet: a pressure below the vessel's would push the
+    /// new-borns back into the mothers, and the adults carried back across the inlet are deleted
+    /// as backflow; a pressure-driven inlet cannot be [`Inlet::reversible`] (refused).
+    pub fn pressure_driven(name: &str, pressure: impl Fn(f64) -> f64 + Send + Sync + 'static, density: f64) -> Self {
+        let zero: VelocityFn<D> = Arc::new(|_: &Vector<D>, _: f64| Vector::<D>::zeros());
+        Self {
+            name: name.into(),
+            velocity: zero,
+            density,
+            spacing: None,
+            inward: None,
+            pressure: Some(Arc::new(pressure)),
+            contact: None,
+        }
     }
 
     /// Keeps the births exactly `spacing` apart along the flow. Contact with the mothers is
@@ -193,6 +242,22 @@ impl<const D: usize> Inlet<D> {
     /// velocity oblique to the mothers, say) it starts at the initial position, as in the paper.
     pub fn with_spacing(mut self, spacing: f64) -> Self {
         self.spacing = Some(spacing);
+        self
+    }
+
+    /// Judges a new-born's contact with the mothers by the distance `radius` rather than by
+    /// each mother's `support · h`, so that the mothers can have the fluid's smoothing length.
+    ///
+    /// The paper tunes the mothers' h to set the birth interval
+    /// ([`Lifecycle::mother_h_for_spacing`]); a new-born's pairs with them are then evaluated at
+    /// a smaller mean h than its pairs with the fluid, and its kernel gradients no longer sum to
+    /// zero over a uniform pressure: in a pressure-driven channel the new-borns at the inlet's
+    /// pressure were pushed back into the mothers (−4 to −9 in units of the driving gradient's
+    /// acceleration at the start). A velocity inlet does not mind, as it overwrites the
+    /// new-borns' velocity; for [`Inlet::pressure_driven`] give the mothers the fluid's h and
+    /// this radius `d0 + dx` (the `support · h_m` of `mother_h_for_spacing(d0, dx, support)`).
+    pub fn with_contact_radius(mut self, radius: f64) -> Self {
+        self.contact = Some(radius);
         self
     }
 }
@@ -327,8 +392,8 @@ impl Outlet {
     /// fluid reached the outlet) has nothing to draw from.
     ///
     /// At a raised pressure, give the run [`sphkit::ParticleShifting`] (everywhere, or
-    /// [`only_beside_outlets`](sphkit::ParticleShifting::only_beside_outlets) where a free
-    /// surface is elsewhere) and, away from curved walls, [`sphkit::OpenBoundaryPressure`]: with
+    /// [`only_beside`](sphkit::ParticleShifting::only_beside) the outlets where a free
+    /// surface is elsewhere) and, away from curved walls, [`sphkit::OpenBoundaryPressure::beside_outlets`]: with
     /// the symmetric pressure term alone the fluid beside the zone loses part of the pressure the
     /// zone carries, in proportion to it (a channel at 2.5 ± 2 kept 0.926 of its pressure drop
     /// and had its flow 3.5 % low; with both terms 1.013 and 0.1 %; `docs/validation.md`).
@@ -481,6 +546,32 @@ impl<const D: usize> Lifecycle<D> {
     /// its new-borns, taken together, move away from the mothers rather than into them (their
     /// births would all be deleted as backflow).
     fn check_inflow(&self, particles: &Particles<D>, g: u32, inlet: &Inlet<D>) -> Result<()> {
+        if let Some(r) = inlet.contact.filter(|r| !(r.is_finite() && *r > 0.0)) {
+            return Err(SphError::IncompatibleBoundary {
+                boundary: "lifecycle".into(),
+                reason: format!("inlet `{}`: its contact radius is {r}, not a positive finite distance", inlet.name),
+            });
+        }
+        if let Some(p) = &inlet.pressure {
+            let p0 = p(0.0);
+            if !p0.is_finite() {
+                return Err(SphError::IncompatibleBoundary {
+                    boundary: "lifecycle".into(),
+                    reason: format!("inlet `{}`: the prescribed pressure at t = 0 is {p0}, not finite", inlet.name),
+                });
+            }
+            if inlet.inward.is_some() {
+                return Err(SphError::IncompatibleBoundary {
+                    boundary: "lifecycle".into(),
+                    reason: format!(
+                        "inlet `{}`: a pressure-driven inlet cannot be reversible (its flow turning back is not \
+                         supported)",
+                        inlet.name
+                    ),
+                });
+            }
+            return Ok(());
+        }
         let of = |kind: LifeStatus| {
             particles
                 .alive_indices()
@@ -648,7 +739,8 @@ impl<const D: usize> Lifecycle<D> {
                         return Some(Fate::Return(k));
                     }
                 }
-                contact(p, nl, support, periodic, i, LifeStatus::Mother).is_none().then_some(Fate::Copy)
+                let reach = |j: usize| self.inlets[k].1.contact.unwrap_or(support * p.h()[j]);
+                within(p, nl, periodic, i, LifeStatus::Mother, reach).is_none().then_some(Fate::Copy)
             }
             LifeStatus::Adult => {
                 let reversible = self.starts.iter().any(Option::is_some);
@@ -726,6 +818,72 @@ impl<const D: usize> Lifecycle<D> {
         let o = self.outlet_index(p.group()[k])?;
         let s = s.clamp(0.0, 1.0);
         Some(Err((o, 1.0 - s * s * (3.0 - 2.0 * s))))
+    }
+
+    /// The pressure-driven inlets' step ([`Inlet::pressure_driven`]): each new-born takes the
+    /// density of the inlet's pressure, each mother the inlet's pressure
+    /// ([`StepContext::wall_pressures`]) and the weighted mean velocity of its fluid neighbours
+    /// (the weight of [`Lifecycle::follow_the_fluid`]; it keeps its velocity where it has none).
+    fn drive_by_pressure(&self, ctx: &mut StepContext<'_, D>, nl: &NeighbourList) -> Result<()> {
+        if self.inlets.iter().all(|(_, inlet)| inlet.pressure.is_none()) {
+            return Ok(());
+        }
+        let (support, periodic, time, materials) = (ctx.support, ctx.periodic, ctx.time, ctx.materials);
+        let (particles, wall_pressures) = (&mut *ctx.particles, &mut *ctx.wall_pressures);
+        let driven = |p: &Particles<D>, i: usize| {
+            self.inlet_index(p.group()[i]).and_then(|k| self.inlets[k].1.pressure.as_ref())
+        };
+        let p: &Particles<D> = particles;
+        let (pos, vel, h, status) = (p.pos(), p.vel(), p.h(), p.status());
+        let mothers: Vec<(usize, Vector<D>)> = p
+            .alive_indices()
+            .filter(|&i| status[i] == LifeStatus::Mother && driven(p, i).is_some())
+            .filter_map(|i| {
+                let rc = support * h[i];
+                let (mut sum, mut total) = (Vector::<D>::zeros(), 0.0);
+                for j in nl.of(i).map(|j| j as usize).filter(|&j| status[j].is_fluid_like()) {
+                    let q = (periodic.min_image(pos[i] - pos[j]).norm() / rc).min(1.0);
+                    let w = (1.0 - q).powi(4) * (1.0 + 4.0 * q);
+                    sum += vel[j] * w;
+                    total += w;
+                }
+                (total > 0.0).then(|| (i, sum / total))
+            })
+            .collect();
+        let mut pinned = Vec::new();
+        for i in p.alive_indices().filter(|&i| status[i] == LifeStatus::NewBorn) {
+            let Some(pressure) = driven(p, i) else { continue };
+            let pi = pressure(time);
+            let material = materials.get(p.material()[i]).ok_or_else(|| SphError::InvalidParticle {
+                index: i,
+                reason: format!("material {} of a new-born is not in the simulation", p.material()[i]),
+            })?;
+            // The velocity of the adults ahead, weighted as the mothers' is.
+            let rc = support * h[i];
+            let (mut sum, mut total) = (Vector::<D>::zeros(), 0.0);
+            for j in nl.of(i).map(|j| j as usize).filter(|&j| status[j] == LifeStatus::Adult) {
+                let q = (periodic.min_image(pos[i] - pos[j]).norm() / rc).min(1.0);
+                let w = (1.0 - q).powi(4) * (1.0 + 4.0 * q);
+                sum += vel[j] * w;
+                total += w;
+            }
+            let v = if total > 0.0 { sum / total } else { vel[i] };
+            pinned.push((i, pi, material.density(pi), v));
+        }
+        for i in p.alive_indices().filter(|&i| status[i] == LifeStatus::Mother) {
+            if let Some(pressure) = driven(p, i) {
+                wall_pressures.push((i, pressure(time)));
+            }
+        }
+        for (i, v) in mothers {
+            particles.vel_mut()[i] = v;
+        }
+        for (i, pi, rho, v) in pinned {
+            particles.rho_mut()[i] = rho;
+            particles.p_mut()[i] = pi;
+            particles.vel_mut()[i] = v;
+        }
+        Ok(())
     }
 
     /// The velocity each dying particle of an outlet [`Outlet::moving_with_the_fluid`] moves with
@@ -890,7 +1048,12 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             let at = particles.alive_indices().filter(|&i| {
                 matches!(particles.status()[i], LifeStatus::Mother | LifeStatus::NewBorn) && particles.group()[i] == *g
             });
-            sample_velocity(&mut bytes, &inlet.velocity, at.map(|i| particles.pos()[i]));
+            match &inlet.pressure {
+                Some(p) => {
+                    sphkit::checkpoint::push_f64s(&mut bytes, sphkit::checkpoint::FINGERPRINT_TIMES.map(|t| p(t)))
+                }
+                None => sample_velocity(&mut bytes, &inlet.velocity, at.map(|i| particles.pos()[i])),
+            }
             parts.push((format!("inlet `{}`", inlet.name), bytes));
         }
         for (g, outlet) in &self.outlets {
@@ -1063,6 +1226,8 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
                 particles.vel_mut()[i] = (self.inlets[k].1.velocity)(&site, ctx.time);
             }
         }
+        self.drive_by_pressure(ctx, nl)?;
+        let particles = &mut *ctx.particles;
         for &i in &self.copies {
             let g = particles.group()[i];
             let k = self.inlet_index(g).expect("checked above");
@@ -1080,7 +1245,10 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             let rho = particles.rho()[i];
             let copy = ParticleInit::new(start, particles.mass()[i], rho, particles.h()[i])
                 .with_init_pos(x0)
-                .with_velocity((inlet.velocity)(&start, ctx.time))
+                .with_velocity(match inlet.pressure {
+                    Some(_) => particles.vel()[i],
+                    None => (inlet.velocity)(&start, ctx.time),
+                })
                 .with_status(LifeStatus::NewBorn)
                 .with_material(particles.material()[i])
                 .with_group(g);
@@ -1193,7 +1361,7 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             }
             match f.status[i] {
                 LifeStatus::NewBorn | LifeStatus::Mother => {
-                    if let Some(k) = self.inlet_index(f.group[i]) {
+                    if let Some(k) = self.inlet_index(f.group[i]).filter(|&k| self.inlets[k].1.pressure.is_none()) {
                         let x = if f.status[i] == LifeStatus::NewBorn { f.init_pos[i] } else { f.pos[i] };
                         f.vel[i] = (self.inlets[k].1.velocity)(&x, time);
                     }

@@ -40,7 +40,7 @@ mod wall_shear;
 
 pub use params::{
     ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, HourglassControl, MorrisViscosity,
-    OpenBoundaryPressure, OptionalTerm, ParticleShifting, RepulsionStrength, ShepardFilter, SolverParams,
+    OpenBoundaryPressure, OpenZones, OptionalTerm, ParticleShifting, RepulsionStrength, ShepardFilter, SolverParams,
     SummationDensity, Terms, WallContinuity, WallRepulsion, WallViscosity,
 };
 pub use probes::{GridAverage, NearWallAverage, RegionAverage, Section};
@@ -117,6 +117,9 @@ pub struct Simulation<const D: usize, K: Kernel<D>> {
     /// the force pass: one entry per wall, not per particle).
     wall_slots: Vec<u32>,
     wall_values: Vec<(f64, f64, Vector<D>)>,
+    /// Pressures the boundaries prescribe for walls and mothers in this step, in place of their
+    /// extrapolation from the fluid ([`StepContext::wall_pressures`]), sorted by slot.
+    wall_pressures: Vec<(usize, f64)>,
     /// Each particle's pairwise viscosity of the step where a material's varies (empty
     /// otherwise); read by the time step too.
     mu: Vec<f64>,
@@ -353,6 +356,7 @@ impl<const D: usize, K: Kernel<D>> SimulationBuilder<D, K> {
             wall_scratch: Vec::new(),
             wall_slots: Vec::new(),
             wall_values: Vec::new(),
+            wall_pressures: Vec::new(),
             mu: Vec::new(),
             art_stress: Vec::new(),
             bmat: Vec::new(),
@@ -538,6 +542,9 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
 
     fn run_hooks(&mut self, after_search: bool) -> Result<()> {
         let mut boundaries = std::mem::take(&mut self.boundaries);
+        if after_search {
+            self.wall_pressures.clear();
+        }
         let mut ctx = StepContext {
             particles: &mut self.particles,
             time: self.time,
@@ -546,6 +553,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             periodic: &self.periodic,
             support: self.kernel.support(),
             materials: &self.materials,
+            wall_pressures: &mut self.wall_pressures,
         };
         let mut res = Ok(());
         for b in &mut boundaries {
@@ -559,6 +567,10 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             }
         }
         self.boundaries = boundaries;
+        // The last word per slot, looked up by slot in the force pass.
+        self.wall_pressures.reverse();
+        self.wall_pressures.sort_by_key(|&(i, _)| i);
+        self.wall_pressures.dedup_by_key(|&mut (i, _)| i);
         res
     }
 
@@ -789,7 +801,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             if !alive[i] || fixed[i] || status[i] != LifeStatus::Adult || mat[material[i]].solid {
                 return;
             }
-            if s.only_beside_outlets && !nl.of(i).any(|j| OpenBoundaryPressure::is_outlet(status[j as usize])) {
+            if s.only_beside.is_some_and(|zones| !zones.adult_beside(nl, status, i)) {
                 return;
             }
             let dx = (mass[i] / rho[i]).powf(1.0 / D as f64);

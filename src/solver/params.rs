@@ -2,8 +2,8 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::terms::{
     ArtificialStress, ArtificialViscosity, DensityDiffusion, GradientCorrection, HourglassControl, MorrisViscosity,
-    OpenBoundaryPressure, OptionalTerm, ParticleShifting, RepulsionStrength, ShepardFilter, SummationDensity, Terms,
-    WallContinuity, WallRepulsion, WallViscosity,
+    OpenBoundaryPressure, OpenZones, OptionalTerm, ParticleShifting, RepulsionStrength, ShepardFilter,
+    SummationDensity, Terms, WallContinuity, WallRepulsion, WallViscosity,
 };
 
 use crate::dim::Vector;

@@ -16,8 +16,7 @@ use crate::terms::adami_wall::FluidSums;
 use crate::terms::velocity_gradient::{correction_matrix, velocity_gradient, SolidOnly};
 use crate::terms::{
     continuity, delta_sph, fluid_solid, hourglass, morris_viscosity, open_boundary_pressure, pressure,
-    ArtificialViscosity, MatInfo, MorrisViscosity, OpenBoundaryPressure, PairContext, PairForce, PairGeometry,
-    WallRepulsion,
+    ArtificialViscosity, MatInfo, MorrisViscosity, OpenZones, PairContext, PairForce, PairGeometry, WallRepulsion,
 };
 
 /// Cuts the named fields of a [`FluidPass`] to the store's length `n`: one bounds check per
@@ -169,7 +168,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let av = self.terms.artificial_viscosity;
         let lj = self.terms.wall_repulsion;
         let morris = self.terms.morris_viscosity;
-        let open_pressure = self.terms.open_boundary_pressure.is_some();
+        let open_pressure = self.terms.open_boundary_pressure.map(|t| t.zones);
         let var_mu = mat.iter().any(|m| m.variable_mu);
         // The solids' terms, where there are solids.
         let a_s = self.terms.artificial_stress.filter(|_| any_solid);
@@ -220,6 +219,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         let values = &mut self.wall_values;
         values.resize(walls.len(), (0.0, 0.0, Vector::zeros()));
         let (one_material, periodic) = (materials.len() == 1, pb.any());
+        let wall_pressures = &self.wall_pressures;
         {
             let (pr, rho, acc) = (&*f.p, &*f.rho, &*f.acc);
             let fp = FluidPass { kernel, support, pb, nl, mat, pos, vel, rho, mass, h, status, material };
@@ -229,7 +229,8 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
                 // enters as the inertial force of its frame, `g − a_w` (Adami et al. 2012).
                 let g_w = if status[i] == LifeStatus::Wall { g - acc[i] } else { g };
                 let sums = specialised!(periodic, one_material, fp.wall_sums(i, any_solid, pr, g_w));
-                *out = match sums.pressure() {
+                let prescribed = wall_pressures.binary_search_by_key(&i, |&(k, _)| k).ok().map(|k| wall_pressures[k].1);
+                *out = match prescribed.or(sums.pressure()) {
                     Some(pw) => {
                         // Walls mirror the fluid velocity for no-slip; mothers continue the
                         // inflow and show the fluid their prescribed velocity as it is.
@@ -423,10 +424,7 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
             // Particle spacing of the artificial stress's f_ij = W(r)/W(Δp).
             let dp_i = if a_s.is_some() { (mass[i] / mi.rho0).powf(1.0 / D as f64) } else { 0.0 };
             let mut a = g;
-            let open = open_pressure
-                && status[i] == LifeStatus::Adult
-                && !solid_i
-                && nl.of(i).any(|j| OpenBoundaryPressure::is_outlet(status[j as usize]));
+            let open = !solid_i && open_pressure.is_some_and(|zones| zones.adult_beside(nl, status, i));
             for j in nl.of(i) {
                 let j = j as usize;
                 if status[j].is_marker() {
@@ -632,10 +630,8 @@ impl<const D: usize, K: Kernel<D>> FluidPass<'_, D, K> {
         let hi = h[i];
         let fluid_i = status[i].is_fluid_like();
         let mut a = terms.g;
-        // Beside an outlet, the difference form (`open_boundary_pressure`).
-        let open = terms.open_pressure
-            && status[i] == LifeStatus::Adult
-            && self.nl.of(i).any(|j| OpenBoundaryPressure::is_outlet(status[j as usize]));
+        // Beside an open boundary, the difference form (`open_boundary_pressure`).
+        let open = terms.open_pressure.is_some_and(|zones| zones.adult_beside(self.nl, status, i));
         for j in self.nl.of(i) {
             let j = j as usize;
             let sj = status[j];
@@ -770,7 +766,7 @@ struct FluidTerms<'a, const D: usize> {
     mu: &'a [f64],
     per_pair: bool,
     /// The difference form of the pressure gradient beside outlets.
-    open_pressure: bool,
+    open_pressure: Option<OpenZones>,
     user: &'a [Box<dyn PairForce<D>>],
 }
 

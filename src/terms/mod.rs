@@ -12,7 +12,7 @@
 //! * [`adami_wall`]: wall dummy pressure and velocity of Adami, Hu & Adams (2012)
 //!   ([`WallViscosity`]), computed before the pair sums;
 //! * [`pressure`]: the symmetric stress gradient `Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j²)·∇_i W_ij`;
-//! * [`open_boundary_pressure`]: its difference form beside outlets
+//! * [`open_boundary_pressure`]: its difference form beside open boundaries
 //!   ([`OpenBoundaryPressure`]);
 //! * [`fluid_solid`]: the traction across a fluid–solid interface;
 //! * [`morris_viscosity`]: laminar viscosity of Morris, Fox & Zhu (1997) ([`MorrisViscosity`]);
@@ -58,7 +58,7 @@ pub use delta_sph::DensityDiffusion;
 pub use density_reinitialisation::{ShepardFilter, SummationDensity};
 pub use hourglass::HourglassControl;
 pub use morris_viscosity::MorrisViscosity;
-pub use open_boundary_pressure::OpenBoundaryPressure;
+pub use open_boundary_pressure::{OpenBoundaryPressure, OpenZones};
 pub use particle_shifting::ParticleShifting;
 pub use set::{OptionalTerm, Terms};
 pub use velocity_gradient::GradientCorrection;

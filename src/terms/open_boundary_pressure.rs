@@ -1,16 +1,18 @@
-//! The pressure gradient beside an outlet in its difference form,
+//! The pressure gradient beside an open boundary in its difference form,
 //! `dv_i/dt = −Σ_j m_j (p_j − p_i)/(ρ_i ρ_j) ∇_i W_ij` (the gradient that is exact for a uniform
 //! pressure whatever the particles' arrangement; Monaghan 2005, Rep. Prog. Phys. 68, 1703), for
-//! an adult that has a dying neighbour (an outlet's buffer or reversible zone); everywhere else
-//! the symmetric form of [`super::pressure`].
+//! an adult beside an open boundary's particles ([`OpenZones`]: a dying neighbour, an outlet's
+//! buffer or reversible zone; and, where asked, a new-born one, an inlet's); everywhere else the
+//! symmetric form of [`super::pressure`].
 //!
 //! Why: the symmetric form `Σ_j m_j (p_i/ρ_i² + p_j/ρ_j²) ∇_i W_ij` gives a uniform pressure
 //! `p` the force `−(2p/ρ) Σ_j V_j ∇_i W_ij`, which vanishes only on a regular arrangement. In the
 //! fluid that force is what keeps the particles ordered (it pulls them into gaps), but beside an
-//! outlet the dying particles do not answer it (they move as the outlet says), the gap between
-//! them and the adults stays, and it holds a pressure drop in proportion to the absolute pressure
-//! the outlet carries: a reversible outlet at 4.5 lost 0.1 of it across a kernel support
-//! (`docs/validation.md`, "The pressure beside reversible outlets").
+//! open boundary its particles do not answer it (they move as the boundary says), the gap
+//! between them and the adults stays, and it holds a pressure drop in proportion to the absolute
+//! pressure the boundary carries: a reversible outlet at 4.5 lost 0.1 of it across a kernel
+//! support, a pressure-driven inlet at 3.2 about 0.65 (`docs/validation.md`, "The pressure
+//! beside reversible outlets" and "A pressure-driven inlet").
 //!
 //! The difference form does not see the gap; it also does not order the particles, so a run
 //! with it wants [`super::ParticleShifting`] to keep them from pairing up (alone, two adults
@@ -18,33 +20,70 @@
 //! fluid's own pressure: in the carotid at 1.25 mm with reversible outlets and Windkessel
 //! pressures it let 47 particles through the walls beside the outlets over a beat, where
 //! shifting beside the outlets alone let none. It conserves momentum only approximately; at an
-//! outlet, where mass and momentum leave, that is no loss. New-borns (inlets) do not switch it
-//! on: not measured there.
+//! open boundary, where mass and momentum enter or leave, that is no loss. Beside a velocity
+//! inlet, whose new-borns' velocity is prescribed, it was not measured: [`OpenZones::Outlets`]
+//! leaves those alone.
 
 use serde::{Deserialize, Serialize};
 
 use super::PairGeometry;
 use crate::dim::Vector;
+use crate::neighbour::NeighbourList;
 use crate::status::LifeStatus;
 
-/// Switches the difference form of the pressure gradient on for the adults beside outlets (a
-/// dying neighbour); see the [module](self) for the formula, why, and where it fails. Off by
-/// default: the paper's boundaries were validated with the symmetric form everywhere.
+/// Which open boundaries' particles put an adult "beside" one, for [`OpenBoundaryPressure`] and
+/// [`super::ParticleShifting::only_beside`].
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct OpenBoundaryPressure;
+pub enum OpenZones {
+    /// Outlets: a dying neighbour, whose state the outlet sets rather than the momentum
+    /// equation.
+    #[default]
+    Outlets,
+    /// Inlets and outlets: a dying or a new-born neighbour. For a pressure-driven inlet, whose
+    /// new-borns carry the inlet's pressure (`Inlet::pressure_driven` in `sphkit-boundaries`).
+    InletsAndOutlets,
+}
 
-impl OpenBoundaryPressure {
-    /// Nothing to check: the term has no parameter.
-    pub fn validate(&self) -> crate::error::Result<()> {
-        Ok(())
+impl OpenZones {
+    /// Whether a particle of this status belongs to one of these open boundaries.
+    #[inline(always)]
+    pub fn holds(self, status: LifeStatus) -> bool {
+        match self {
+            Self::Outlets => status == LifeStatus::Dying,
+            Self::InletsAndOutlets => matches!(status, LifeStatus::Dying | LifeStatus::NewBorn),
+        }
     }
 
-    /// Whether a neighbour of this status puts an adult beside an outlet: a dying particle,
-    /// whose state the outlet sets rather than the momentum equation (also what
-    /// [`super::ParticleShifting::only_beside_outlets`] goes by).
-    #[inline(always)]
-    pub fn is_outlet(status: LifeStatus) -> bool {
-        status == LifeStatus::Dying
+    /// Whether particle `i` is an adult with a neighbour of one of these open boundaries.
+    #[inline]
+    pub fn adult_beside(self, nl: &NeighbourList, status: &[LifeStatus], i: usize) -> bool {
+        status[i] == LifeStatus::Adult && nl.of(i).any(|j| self.holds(status[j as usize]))
+    }
+}
+
+/// Switches the difference form of the pressure gradient on for the adults beside open
+/// boundaries ([`OpenZones`]); see the [module](self) for the formula, why, and where it fails.
+/// Off by default: the paper's boundaries were validated with the symmetric form everywhere.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct OpenBoundaryPressure {
+    /// The open boundaries whose adults take the difference form.
+    pub zones: OpenZones,
+}
+
+impl OpenBoundaryPressure {
+    /// The difference form beside outlets only (the default).
+    pub fn beside_outlets() -> Self {
+        Self { zones: OpenZones::Outlets }
+    }
+
+    /// The difference form beside inlets and outlets, as a pressure-driven inlet wants.
+    pub fn beside_inlets_and_outlets() -> Self {
+        Self { zones: OpenZones::InletsAndOutlets }
+    }
+
+    /// Nothing to check: every choice of zones is valid.
+    pub fn validate(&self) -> crate::error::Result<()> {
+        Ok(())
     }
 }
 

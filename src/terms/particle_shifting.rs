@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::OpenZones;
 use crate::error::{check_non_negative, check_positive, Result};
 
 /// Fickian particle shifting (Lind et al. 2012, with the anti-clumping term of Skillen et al.
@@ -15,7 +16,7 @@ use crate::error::{check_non_negative, check_positive, Result};
 /// Each particle's density changes by what the shift does to its kernel sum,
 /// `Δρ_i = Σ_j m_j [W(|r_ij + δr_i − δr_j|) − W(|r_ij|)]`, as the continuity equation changes it
 /// when the flow moves the particles; without it a closed cavity gained 0.75 % of mean density
-/// per L/U. Every fluid adult, or only those beside outlets ([`Self::only_beside_outlets`]); not
+/// per L/U. Every fluid adult, or only those beside open boundaries ([`Self::only_beside`]); not
 /// with [`crate::SummationDensity`], whose density follows the kernel sum already. Not for
 /// free surfaces, where it would push particles out.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -38,18 +39,18 @@ pub struct ParticleShifting {
     /// flow blew up (t = 4 h/U at Re 400).
     #[serde(default)]
     pub correct_velocity: bool,
-    /// Shift only the adults beside an outlet (a dying neighbour, as
-    /// [`crate::OpenBoundaryPressure`] judges it): they keep the fluid ordered against the
-    /// outlet's particles, which do not answer the pressure term, so that the gap between them
-    /// and the adults does not hold a pressure drop; a run with a free surface elsewhere (a
-    /// vessel being filled) is not pushed out at it.
+    /// Shift only the adults beside these open boundaries ([`crate::terms::OpenZones`], as
+    /// [`crate::OpenBoundaryPressure`] judges them; `None`: every fluid adult): they keep the
+    /// fluid ordered against the boundary's particles, which do not answer the pressure term,
+    /// so that the gap between them and the adults does not hold a pressure drop; a run with a
+    /// free surface elsewhere (a vessel being filled) is not pushed out at it.
     #[serde(default)]
-    pub only_beside_outlets: bool,
+    pub only_beside: Option<OpenZones>,
 }
 
 impl Default for ParticleShifting {
     fn default() -> Self {
-        Self { a: 4.0, r: 0.2, n: 4, max_shift: 0.05, correct_velocity: false, only_beside_outlets: false }
+        Self { a: 4.0, r: 0.2, n: 4, max_shift: 0.05, correct_velocity: false, only_beside: None }
     }
 }
 

@@ -397,7 +397,7 @@ pub struct Config {
     /// Reversible outlets ([`sphkit_boundaries::Outlet::reversible`]): a buffer zone a kernel
     /// support deep past each outlet's killers, through which blood may also flow back in; the
     /// blood beside them is kept ordered by particle shifting
-    /// ([`sphkit::ParticleShifting::only_beside_outlets`]).
+    /// ([`sphkit::ParticleShifting::only_beside`] the outlets).
     pub reversible_outlets: bool,
     /// A shear-thinning viscosity law for the blood (its SI values hold in g, mm, s: 1 Pa·s is
     /// 1 g/(mm·s)); `None`: Newtonian, [`MU`].
@@ -677,7 +677,8 @@ pub fn build_in(
         // Keeps the blood beside the zones ordered against particles that do not answer the
         // pressure term (a gap there holds a drop in proportion to the pressure); beside the
         // outlets only, so the filling's front is not pushed out.
-        builder = builder.term(sphkit::ParticleShifting { only_beside_outlets: true, ..Default::default() });
+        builder = builder
+            .term(sphkit::ParticleShifting { only_beside: Some(sphkit::OpenZones::Outlets), ..Default::default() });
     }
     if cfg.elastic_wall {
         builder = builder.material(JaumannElastic::new(WALL_RHO, WALL_E, WALL_NU)?.with_damping(cfg.wall_damping)?);

@@ -175,6 +175,21 @@ impl Record {
         }
     }
 
+    /// The summary line's shear figures (the issue's): TAWSS at the bulb and at the apex, OSI at
+    /// the bulb, from [`Record::shear_report`]'s probes, marked where the spacing does not
+    /// resolve them.
+    pub fn shear_summary(&self, near: &[ProbeShear]) -> String {
+        let at = |name: &str| near.iter().find(|p| p.0 == name).map_or((None, None), |p| (p.1, p.2));
+        let ((bulb_t, bulb_o), (apex_t, _)) = (at("bulb"), at("apex"));
+        format!(
+            "TAWSS bulb {} Pa, apex {} Pa, OSI bulb {}{}",
+            fixed(bulb_t, 2),
+            fixed(apex_t, 2),
+            fixed(bulb_o, 3),
+            if self.shear_resolved() { "" } else { " (not resolved at this dx)" }
+        )
+    }
+
     /// TAWSS and OSI averaged over the sites within two spacings of each wall probe: a line to
     /// print, and the values per probe.
     pub fn shear_report(&self, geo: &Geometry) -> (String, Vec<ProbeShear>) {
@@ -193,9 +208,8 @@ impl Record {
                 (name.clone(), mean(&tawss), mean(&osi))
             })
             .collect();
-        let show = |v: Option<f64>, d: usize| v.map_or("n/a".to_string(), |v| format!("{v:.d$}"));
         let parts: Vec<String> =
-            near.iter().map(|(n, t, o)| format!("{n} {} Pa / {}", show(*t, 2), show(*o, 3))).collect();
+            near.iter().map(|(n, t, o)| format!("{n} {} Pa / {}", fixed(*t, 2), fixed(*o, 3))).collect();
         let fit = SHEAR_RADIUS * self.dx;
         let caveat = if !self.shear_resolved() {
             format!("NOT RESOLVED: fit radius {fit:.2} mm against the CCA radius {} mm; use --full", super::R_CCA)
@@ -572,4 +586,9 @@ pub fn mid_plane(
         3,
     )?;
     Ok(path)
+}
+
+/// `v` with `digits` decimals, or "n/a" where there is none.
+fn fixed(v: Option<f64>, digits: usize) -> String {
+    v.map_or("n/a".to_string(), |v| format!("{v:.digits$}"))
 }
