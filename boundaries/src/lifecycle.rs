@@ -211,9 +211,13 @@ impl<const D: usize> Inlet<D> {
     /// [`Inlet::with_contact_radius`], and give the run
     /// [`sphkit::OpenBoundaryPressure::beside_inlets_and_outlets`] with
     /// [`sphkit::ParticleShifting`] [`only_beside`](sphkit::ParticleShifting::only_beside)
-    /// [`sphkit::OpenZones::InletsAndOutlets`]: with the symmetric pressure term alone a 2D
-    /// channel at `p_in` = 3.2 lost a fifth of it in a jump at the new-borns' front (gradient
-    /// 0.642 of 0.80), with both 1.6 % (`tests/pressure_inlet.rs`, `docs/validation.md`).
+    /// [`sphkit::OpenZones::InletsAndOutlets`], and make the outlets
+    /// [`Outlet::reversible`] (its buffer holds the outlet's pressure over the fluid's whole
+    /// support where the paper's thin dying layer let it swing with the flow). With the
+    /// symmetric pressure term alone a 2D channel at `p_in` = 3.2 lost a fifth of it in a jump
+    /// at the new-borns' front and carried 18.7 % less than Poiseuille's flow for its pressure
+    /// difference; with both terms 3.2 %, and a pulsing `p_in(t)` drove Womersley's flow within
+    /// 3.4 % and 0.7° (`tests/pressure_inlet.rs`, `docs/validation.md`).
     ///
     /// The flow must go on out of the inlet: a pressure below the vessel's would push the
     /// new-borns back into the mothers, and the adults carried back across the inlet are deleted
@@ -858,8 +862,13 @@ impl<const D: usize> Lifecycle<D> {
                 index: i,
                 reason: format!("material {} of a new-born is not in the simulation", p.material()[i]),
             })?;
-            // The velocity of the adults ahead, weighted as the mothers' is.
-            let rc = support * h[i];
+            // The velocity of the adults just ahead: within 1.5 spacings, the row in front and
+            // hardly the diagonals. Over the whole support (3 h) the mean flattened the profile
+            // (a new-born by the wall 0.30 against the fluid's 0.24, in the middle 0.90 against
+            // 0.93), the flow developed again past the inlet and lost pressure doing so: the
+            // channel of `tests/pressure_inlet.rs` (with the paper's outlet) carried 6.0 % less
+            // than Poiseuille's flow for its pressure difference, 2.7 % with this.
+            let rc = 1.5 * (p.mass()[i] / p.rho()[i]).powf(1.0 / D as f64);
             let (mut sum, mut total) = (Vector::<D>::zeros(), 0.0);
             for j in nl.of(i).map(|j| j as usize).filter(|&j| status[j] == LifeStatus::Adult) {
                 let q = (periodic.min_image(pos[i] - pos[j]).norm() / rc).min(1.0);
