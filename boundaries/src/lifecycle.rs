@@ -838,22 +838,15 @@ impl<const D: usize> Lifecycle<D> {
             self.inlet_index(p.group()[i]).and_then(|k| self.inlets[k].1.pressure.as_ref())
         };
         let p: &Particles<D> = particles;
-        let (pos, vel, h, status) = (p.pos(), p.vel(), p.h(), p.status());
-        let mothers: Vec<(usize, Vector<D>)> = p
-            .alive_indices()
-            .filter(|&i| status[i] == LifeStatus::Mother && driven(p, i).is_some())
-            .filter_map(|i| {
-                let rc = support * h[i];
-                let (mut sum, mut total) = (Vector::<D>::zeros(), 0.0);
-                for j in nl.of(i).map(|j| j as usize).filter(|&j| status[j].is_fluid_like()) {
-                    let q = (periodic.min_image(pos[i] - pos[j]).norm() / rc).min(1.0);
-                    let w = (1.0 - q).powi(4) * (1.0 + 4.0 * q);
-                    sum += vel[j] * w;
-                    total += w;
-                }
-                (total > 0.0).then(|| (i, sum / total))
-            })
-            .collect();
+        let (vel, h, status) = (p.vel(), p.h(), p.status());
+        let mut mothers = Vec::new();
+        for i in p.alive_indices().filter(|&i| status[i] == LifeStatus::Mother) {
+            if let Some(pressure) = driven(p, i) {
+                let v = mean_velocity(p, nl, periodic, i, support * h[i], LifeStatus::is_fluid_like);
+                mothers.push((i, v));
+                wall_pressures.push((i, pressure(time)));
+            }
+        }
         let mut pinned = Vec::new();
         for i in p.alive_indices().filter(|&i| status[i] == LifeStatus::NewBorn) {
             let Some(pressure) = driven(p, i) else { continue };
@@ -869,23 +862,13 @@ impl<const D: usize> Lifecycle<D> {
             // channel of `tests/pressure_inlet.rs` (with the paper's outlet) carried 6.0 % less
             // than Poiseuille's flow for its pressure difference, 2.7 % with this.
             let rc = 1.5 * (p.mass()[i] / p.rho()[i]).powf(1.0 / D as f64);
-            let (mut sum, mut total) = (Vector::<D>::zeros(), 0.0);
-            for j in nl.of(i).map(|j| j as usize).filter(|&j| status[j] == LifeStatus::Adult) {
-                let q = (periodic.min_image(pos[i] - pos[j]).norm() / rc).min(1.0);
-                let w = (1.0 - q).powi(4) * (1.0 + 4.0 * q);
-                sum += vel[j] * w;
-                total += w;
-            }
-            let v = if total > 0.0 { sum / total } else { vel[i] };
+            let v = mean_velocity(p, nl, periodic, i, rc, |s| s == LifeStatus::Adult).unwrap_or(vel[i]);
             pinned.push((i, pi, material.density(pi), v));
         }
-        for i in p.alive_indices().filter(|&i| status[i] == LifeStatus::Mother) {
-            if let Some(pressure) = driven(p, i) {
-                wall_pressures.push((i, pressure(time)));
-            }
-        }
         for (i, v) in mothers {
-            particles.vel_mut()[i] = v;
+            if let Some(v) = v {
+                particles.vel_mut()[i] = v;
+            }
         }
         for (i, pi, rho, v) in pinned {
             particles.rho_mut()[i] = rho;
@@ -960,6 +943,28 @@ impl<const D: usize> Lifecycle<D> {
         }
         self.dying_velocity = moved;
     }
+}
+
+/// The mean velocity of `i`'s neighbours whose status `include` admits, each weighted by
+/// Wendland's `(1 − q)⁴ (1 + 4q)` at `q = r/rc` (nothing beyond `rc`); `None` where none is
+/// within it.
+fn mean_velocity<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    periodic: &sphkit::PeriodicBox<D>,
+    i: usize,
+    rc: f64,
+    include: impl Fn(LifeStatus) -> bool,
+) -> Option<Vector<D>> {
+    let (pos, vel, status) = (p.pos(), p.vel(), p.status());
+    let (mut sum, mut total) = (Vector::<D>::zeros(), 0.0);
+    for j in nl.of(i).map(|j| j as usize).filter(|&j| include(status[j])) {
+        let q = (periodic.min_image(pos[i] - pos[j]).norm() / rc).min(1.0);
+        let w = (1.0 - q).powi(4) * (1.0 + 4.0 * q);
+        sum += vel[j] * w;
+        total += w;
+    }
+    (total > 0.0).then(|| sum / total)
 }
 
 /// Whether `i` touches a particle of status `kind` within that particle's own support radius;
