@@ -23,7 +23,7 @@ mod periodic;
 mod planes;
 pub mod profiles;
 
-pub use lifecycle::{nearest_distance, FlowCounter, Inlet, Lifecycle, LifecycleStats, Outlet, PressureFn};
+pub use lifecycle::{nearest_distance, FlowCounter, Inlet, Lifecycle, LifecycleStats, Outlet, Prescribed, PressureFn};
 pub use moving_wall::{MotionFn, MovingWall};
 pub use outlet_pressure::{FixedPressure, OutletPressure, PrescribedPressure, Windkessel};
 pub use periodic::Periodic;

@@ -147,9 +147,8 @@ struct Scan<'a, const D: usize> {
 pub struct Inlet<const D: usize> {
     /// Name for messages and CSV headers.
     pub name: String,
-    /// Prescribed velocity of its new-borns (and of its mothers, which move nowhere but lend
-    /// the velocity to the viscous term like a moving wall).
-    pub velocity: VelocityFn<D>,
+    /// What it prescribes: the velocity of its new-borns, or the pressure.
+    pub prescribed: Prescribed<D>,
     /// Reference density of the inlet fluid (validated; copies take their original's density).
     pub density: f64,
     /// Birth spacing along the flow, if set: see [`Inlet::with_spacing`].
@@ -157,9 +156,6 @@ pub struct Inlet<const D: usize> {
     /// The inward direction of an inlet whose prescribed flow may turn back towards its
     /// mothers: see [`Inlet::reversible`].
     pub inward: Option<Vector<D>>,
-    /// The pressure prescribed instead of the velocity, for an inlet made by
-    /// [`Inlet::pressure_driven`].
-    pub pressure: Option<PressureFn>,
     /// The distance from a mother within which a new-born is in contact with it, if set: see
     /// [`Inlet::with_contact_radius`]; otherwise the mother's own `support · h`.
     pub contact: Option<f64>,
@@ -167,6 +163,17 @@ pub struct Inlet<const D: usize> {
 
 /// A pressure prescribed over time, `p(t)`.
 pub type PressureFn = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
+
+/// What an [`Inlet`] prescribes: one or the other, never both.
+#[derive(Clone)]
+pub enum Prescribed<const D: usize> {
+    /// The velocity of its new-borns (and of its mothers, which move nowhere but lend the
+    /// velocity to the viscous term like a moving wall): the paper's inlet, [`Inlet::new`].
+    Velocity(VelocityFn<D>),
+    /// The pressure its new-borns and mothers carry, the velocity being what the fluid
+    /// develops: [`Inlet::pressure_driven`].
+    Pressure(PressureFn),
+}
 
 /// One outlet: the killers that carry its group tag.
 pub struct Outlet {
@@ -188,7 +195,30 @@ pub struct Outlet {
 impl<const D: usize> Inlet<D> {
     /// An inlet with the given prescribed velocity and fresh-copy density.
     pub fn new(name: &str, velocity: VelocityFn<D>, density: f64) -> Self {
-        Self { name: name.into(), velocity, density, spacing: None, inward: None, pressure: None, contact: None }
+        Self {
+            name: name.into(),
+            prescribed: Prescribed::Velocity(velocity),
+            density,
+            spacing: None,
+            inward: None,
+            contact: None,
+        }
+    }
+
+    /// The prescribed velocity, for an inlet made by [`Inlet::new`].
+    pub fn velocity(&self) -> Option<&VelocityFn<D>> {
+        match &self.prescribed {
+            Prescribed::Velocity(v) => Some(v),
+            Prescribed::Pressure(_) => None,
+        }
+    }
+
+    /// The prescribed pressure, for an inlet made by [`Inlet::pressure_driven`].
+    pub fn pressure(&self) -> Option<&PressureFn> {
+        match &self.prescribed {
+            Prescribed::Pressure(p) => Some(p),
+            Prescribed::Velocity(_) => None,
+        }
     }
 
     /// An inlet that prescribes the pressure `p(t)` rather than the velocity: the flow through
@@ -223,14 +253,12 @@ impl<const D: usize> Inlet<D> {
     /// new-borns back into the mothers, and the adults carried back across the inlet are deleted
     /// as backflow; a pressure-driven inlet cannot be [`Inlet::reversible`] (refused).
     pub fn pressure_driven(name: &str, pressure: impl Fn(f64) -> f64 + Send + Sync + 'static, density: f64) -> Self {
-        let zero: VelocityFn<D> = Arc::new(|_: &Vector<D>, _: f64| Vector::<D>::zeros());
         Self {
             name: name.into(),
-            velocity: zero,
+            prescribed: Prescribed::Pressure(Arc::new(pressure)),
             density,
             spacing: None,
             inward: None,
-            pressure: Some(Arc::new(pressure)),
             contact: None,
         }
     }
@@ -546,6 +574,29 @@ impl<const D: usize> Lifecycle<D> {
         (d0 + dx) / support
     }
 
+    /// A pressure-driven inlet's checks: its pressure is finite at t = 0, and it is not
+    /// reversible.
+    fn check_pressure_inlet(inlet: &Inlet<D>, p: &PressureFn) -> Result<()> {
+        let p0 = p(0.0);
+        if !p0.is_finite() {
+            return Err(SphError::IncompatibleBoundary {
+                boundary: "lifecycle".into(),
+                reason: format!("inlet `{}`: the prescribed pressure at t = 0 is {p0}, not finite", inlet.name),
+            });
+        }
+        if inlet.inward.is_some() {
+            return Err(SphError::IncompatibleBoundary {
+                boundary: "lifecycle".into(),
+                reason: format!(
+                    "inlet `{}`: a pressure-driven inlet cannot be reversible (its flow turning back is not \
+                     supported)",
+                    inlet.name
+                ),
+            });
+        }
+        Ok(())
+    }
+
     /// Checks that an inlet's prescribed velocity is finite at its particles at t = 0 and that
     /// its new-borns, taken together, move away from the mothers rather than into them (their
     /// births would all be deleted as backflow).
@@ -556,26 +607,10 @@ impl<const D: usize> Lifecycle<D> {
                 reason: format!("inlet `{}`: its contact radius is {r}, not a positive finite distance", inlet.name),
             });
         }
-        if let Some(p) = &inlet.pressure {
-            let p0 = p(0.0);
-            if !p0.is_finite() {
-                return Err(SphError::IncompatibleBoundary {
-                    boundary: "lifecycle".into(),
-                    reason: format!("inlet `{}`: the prescribed pressure at t = 0 is {p0}, not finite", inlet.name),
-                });
-            }
-            if inlet.inward.is_some() {
-                return Err(SphError::IncompatibleBoundary {
-                    boundary: "lifecycle".into(),
-                    reason: format!(
-                        "inlet `{}`: a pressure-driven inlet cannot be reversible (its flow turning back is not \
-                         supported)",
-                        inlet.name
-                    ),
-                });
-            }
-            return Ok(());
-        }
+        let velocity = match &inlet.prescribed {
+            Prescribed::Velocity(v) => v,
+            Prescribed::Pressure(p) => return Self::check_pressure_inlet(inlet, p),
+        };
         let of = |kind: LifeStatus| {
             particles
                 .alive_indices()
@@ -584,7 +619,7 @@ impl<const D: usize> Lifecycle<D> {
         };
         let mothers: Vec<Vector<D>> = of(LifeStatus::Mother).collect();
         for x in of(LifeStatus::NewBorn).chain(mothers.iter().copied()) {
-            let v = (inlet.velocity)(&x, 0.0);
+            let v = velocity(&x, 0.0);
             if !v.iter().all(|c| c.is_finite()) {
                 return Err(SphError::IncompatibleBoundary {
                     boundary: "lifecycle".into(),
@@ -608,7 +643,7 @@ impl<const D: usize> Lifecycle<D> {
             if let Some(m) = nearest {
                 let away = x - m;
                 if away.norm() > 0.0 {
-                    flux += (inlet.velocity)(&x, 0.0).dot(&away.normalize());
+                    flux += velocity(&x, 0.0).dot(&away.normalize());
                 }
             }
         }
@@ -754,7 +789,8 @@ impl<const D: usize> Lifecycle<D> {
                         let x = p.pos()[i];
                         let start = x - inward * periodic.min_image(x - centre).dot(&inward);
                         // The flow the inlet prescribes at the plane behind the adult runs back.
-                        if (self.inlets[k].1.velocity)(&start, time).dot(&inward) < 0.0 {
+                        let back = self.inlets[k].1.velocity().is_some_and(|v| v(&start, time).dot(&inward) < 0.0);
+                        if back {
                             return Some(Fate::Rejoin(k));
                         }
                     }
@@ -829,14 +865,13 @@ impl<const D: usize> Lifecycle<D> {
     /// ([`StepContext::wall_pressures`]) and the weighted mean velocity of its fluid neighbours
     /// (the weight of [`Lifecycle::follow_the_fluid`]; it keeps its velocity where it has none).
     fn drive_by_pressure(&self, ctx: &mut StepContext<'_, D>, nl: &NeighbourList) -> Result<()> {
-        if self.inlets.iter().all(|(_, inlet)| inlet.pressure.is_none()) {
+        if self.inlets.iter().all(|(_, inlet)| inlet.pressure().is_none()) {
             return Ok(());
         }
         let (support, periodic, time, materials) = (ctx.support, ctx.periodic, ctx.time, ctx.materials);
         let (particles, wall_pressures) = (&mut *ctx.particles, &mut *ctx.wall_pressures);
-        let driven = |p: &Particles<D>, i: usize| {
-            self.inlet_index(p.group()[i]).and_then(|k| self.inlets[k].1.pressure.as_ref())
-        };
+        let driven =
+            |p: &Particles<D>, i: usize| self.inlet_index(p.group()[i]).and_then(|k| self.inlets[k].1.pressure());
         let p: &Particles<D> = particles;
         let (vel, h, status) = (p.vel(), p.h(), p.status());
         let mut mothers = Vec::new();
@@ -1062,11 +1097,11 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             let at = particles.alive_indices().filter(|&i| {
                 matches!(particles.status()[i], LifeStatus::Mother | LifeStatus::NewBorn) && particles.group()[i] == *g
             });
-            match &inlet.pressure {
-                Some(p) => {
+            match &inlet.prescribed {
+                Prescribed::Pressure(p) => {
                     sphkit::checkpoint::push_f64s(&mut bytes, sphkit::checkpoint::FINGERPRINT_TIMES.map(|t| p(t)))
                 }
-                None => sample_velocity(&mut bytes, &inlet.velocity, at.map(|i| particles.pos()[i])),
+                Prescribed::Velocity(v) => sample_velocity(&mut bytes, v, at.map(|i| particles.pos()[i])),
             }
             parts.push((format!("inlet `{}`", inlet.name), bytes));
         }
@@ -1237,7 +1272,9 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
                 particles.status_mut()[i] = LifeStatus::NewBorn;
                 particles.group_mut()[i] = self.inlets[k].0;
                 particles.init_pos_mut()[i] = site;
-                particles.vel_mut()[i] = (self.inlets[k].1.velocity)(&site, ctx.time);
+                if let Some(v) = self.inlets[k].1.velocity() {
+                    particles.vel_mut()[i] = v(&site, ctx.time);
+                }
             }
         }
         self.drive_by_pressure(ctx, nl)?;
@@ -1259,9 +1296,9 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             let rho = particles.rho()[i];
             let copy = ParticleInit::new(start, particles.mass()[i], rho, particles.h()[i])
                 .with_init_pos(x0)
-                .with_velocity(match inlet.pressure {
-                    Some(_) => particles.vel()[i],
-                    None => (inlet.velocity)(&start, ctx.time),
+                .with_velocity(match &inlet.prescribed {
+                    Prescribed::Pressure(_) => particles.vel()[i],
+                    Prescribed::Velocity(v) => v(&start, ctx.time),
                 })
                 .with_status(LifeStatus::NewBorn)
                 .with_material(particles.material()[i])
@@ -1375,9 +1412,9 @@ impl<const D: usize> Boundary<D> for Lifecycle<D> {
             }
             match f.status[i] {
                 LifeStatus::NewBorn | LifeStatus::Mother => {
-                    if let Some(k) = self.inlet_index(f.group[i]).filter(|&k| self.inlets[k].1.pressure.is_none()) {
+                    if let Some(v) = self.inlet_index(f.group[i]).and_then(|k| self.inlets[k].1.velocity()) {
                         let x = if f.status[i] == LifeStatus::NewBorn { f.init_pos[i] } else { f.pos[i] };
-                        f.vel[i] = (self.inlets[k].1.velocity)(&x, time);
+                        f.vel[i] = v(&x, time);
                     }
                 }
                 LifeStatus::Dying => {
