@@ -18,7 +18,9 @@
 //! one beat to the next (the last beat is the one reported). `--stl` takes the
 //! vessel from a surface mesh; `--blood carreau-yasuda` (or `cross`, `casson`, `power-law`) makes
 //! the blood shear-thinning, with a published blood fit. Exits non-zero if fluid leaks through
-//! the wall or an outlet carries no flow.
+//! the wall or an outlet carries no flow. It also prints how full of blood the lumen is at the
+//! end (the blood's volume against the lumen's lattice sites at rest): filled from empty with
+//! its outlets at 0 Pa, the vessel keeps voids (about 0.91 at the default dx).
 //!
 //! `--checkpoint FILE` writes the run's state every `--checkpoint-every` outputs, and
 //! `--restart FILE` goes on from such a file with the same arguments: the paper-size run
@@ -286,6 +288,7 @@ fn run(args: &Args) -> sphkit::Result<bool> {
         println!("  cycle-to-cycle change of the outlet volumes, last beat against the one before: {text}");
     }
     println!("{}", record::inlet_report(&sim, &stats));
+    println!("{}", record::fill_report(&sim, carotid::lumen_sites(&cfg, &geo), cfg.dx));
     let (shear_line, near_probes) = record.shear_report(&geo);
     println!("{shear_line}");
     let shear_text = record.shear_summary(&near_probes);

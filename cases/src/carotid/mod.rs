@@ -518,6 +518,24 @@ pub fn lattice_origin(cfg: &Config, g: &Geometry) -> Vector<3> {
     }
 }
 
+/// The lumen's sites on the particle lattice at `cfg.dx`: those inside the vessel (negative
+/// signed distance), ahead of the inlet cap and behind every outlet cap, where [`build_in`]
+/// would put blood at rest (it puts the new-borns on the first row of them and leaves the rest
+/// empty, to be filled). `dx³` times this is the volume of blood the lumen holds at rest, the
+/// measure of [`record::fill_report`].
+pub fn lumen_sites(cfg: &Config, g: &Geometry) -> usize {
+    let ext = LAYERS * cfg.dx;
+    let (_, hi) = g.bounds(ext + cfg.dx);
+    lattice(lattice_origin(cfg, g), hi, cfg.dx)
+        .into_iter()
+        .filter(|x| {
+            Geometry::beyond(&g.inlet, x, ext).is_none()
+                && g.outlets.iter().all(|o| Geometry::beyond(o, x, ext).is_none())
+                && g.signed_distance(x) < 0.0
+        })
+        .count()
+}
+
 /// Whether one of the 26 lattice neighbours of `x` lies `inside`: the sites of a single wall
 /// layer, the lattice's shell around the lumen. The sites within one spacing of the wall, taken
 /// instead, leave gaps between diagonal neighbours where the wall is oblique to the lattice: at

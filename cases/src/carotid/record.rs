@@ -536,6 +536,28 @@ pub fn inlet_report(sim: &Simulation<3, QuinticSpline>, stats: &Arc<Mutex<Lifecy
     )
 }
 
+/// How full of blood the lumen is at the end of the run, as a line to print: the volume the
+/// blood's adults and new-borns claim, `Σ m/ρ`, against the volume of the lumen's lattice
+/// sites ([`super::lumen_sites`]), the blood at rest on the lattice. Below 1 the vessel holds
+/// voids (with the outlets at 0 Pa nothing pushes the blood into the space the filling left
+/// empty); above 1 the particles are packed closer than their density says (the continuity
+/// density has drifted from the particles' arrangement). `docs/validation.md`, "How full the
+/// carotid is".
+pub fn fill_report(sim: &Simulation<3, QuinticSpline>, lumen_sites: usize, dx: f64) -> String {
+    let p = sim.particles();
+    let blood = p
+        .alive_indices()
+        .filter(|&i| p.material()[i] == 0 && matches!(p.status()[i], LifeStatus::Adult | LifeStatus::NewBorn))
+        .map(|i| p.mass()[i] / p.rho()[i])
+        .sum::<f64>();
+    let lumen = lumen_sites as f64 * dx.powi(3);
+    format!(
+        "  blood in the lumen at the end: {:.0} of {lumen:.0} mm³ ({:.3} of its {lumen_sites} lattice sites at rest)",
+        blood,
+        blood / lumen
+    )
+}
+
 /// Von Mises stress of a solid particle from its deviatoric stress (the pressure drops out).
 pub fn von_mises(s: &Tensor<3>) -> f64 {
     (1.5 * s.component_mul(s).sum()).sqrt()
