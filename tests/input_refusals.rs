@@ -274,3 +274,16 @@ fn an_unknown_blood_fit_is_refused_with_the_known_names() {
     assert!(matches!(&e, SphError::UnknownName { name, .. } if name == "maxwell"), "{e}");
     assert!(e.to_string().contains("casson"), "{e}");
 }
+
+#[test]
+fn a_term_added_to_a_running_simulation_is_checked_and_a_refused_one_changes_nothing() {
+    let mut sim = channel(forward(), |l| l).unwrap();
+    sim.run_until(0.05).unwrap();
+    let before = sim.terms().clone();
+    let err = sim.set_term(sphkit::ShepardFilter { every: 0 }).unwrap_err();
+    assert!(err.to_string().contains("shepard_filter.every"), "{err}");
+    assert_eq!(sim.terms(), &before, "a refused term changed the run's terms");
+    sim.set_term(sphkit::OpenBoundaryPressure::beside_inlets()).unwrap();
+    assert_eq!(sim.terms().get::<sphkit::OpenBoundaryPressure>(), Some(sphkit::OpenBoundaryPressure::beside_inlets()));
+    sim.run_until(0.1).unwrap();
+}

@@ -231,6 +231,29 @@ fn build_outlets() -> Run {
     (sim, stats)
 }
 
+/// A dying particle that a reversible outlet's zone loses sideways, through the walls around it
+/// (it follows the fluid or, with none about it, goes on in a straight line), is deleted there
+/// and counted as the outlet's, rather than flying on forever at the zone's depth.
+#[test]
+fn a_dying_particle_out_of_its_zone_sideways_is_deleted() {
+    let (mut sim, stats) = build_outlets();
+    sim.run_until(0.05).unwrap();
+    let p = sim.particles_mut();
+    let i = p
+        .alive_indices()
+        .find(|&i| p.status()[i] == LifeStatus::Dying && p.group()[i] == 1)
+        .expect("the right zone holds dying particles");
+    let id = p.id()[i];
+    // Past the channel's wall (half-width 0.5, three layers) at the zone's depth, moving on out.
+    p.pos_mut()[i] = Vector::<2>::new(LENGTH + 1.5 * DX, 0.9);
+    p.vel_mut()[i] = Vector::<2>::new(0.0, 5.0);
+    let deleted = stats.lock().unwrap().outlets[1].total_count;
+    sim.step().unwrap();
+    let p = sim.particles();
+    assert!(p.alive_indices().all(|j| p.id()[j] != id), "the particle outside the zone is still there");
+    assert!(stats.lock().unwrap().outlets[1].total_count > deleted, "its deletion was not counted at its outlet");
+}
+
 /// Adults between the two outlets' killers.
 fn inside(sim: &Simulation<2, QuinticSpline>) -> usize {
     let p = sim.particles();

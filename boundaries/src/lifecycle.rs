@@ -90,18 +90,26 @@ enum Fate {
 }
 
 /// The buffer zone of a reversible outlet ([`Outlet::reversible`]): the killers' centroid, the
-/// unit outward direction and the killers' largest contact radius.
+/// unit outward direction, the killers' largest contact radius and their largest distance from
+/// the axis through the centroid along the outward direction.
 #[derive(Debug, Clone, Copy)]
 struct Zone<const D: usize> {
     centre: Vector<D>,
     outward: Vector<D>,
     reach: f64,
+    radius: f64,
 }
 
 impl<const D: usize> Zone<D> {
     /// How far `x` lies along the outward direction from the killers' centroid.
     fn depth(&self, periodic: &sphkit::PeriodicBox<D>, x: &Vector<D>) -> f64 {
         periodic.min_image(x - self.centre).dot(&self.outward)
+    }
+
+    /// How far `x` lies from the zone's axis.
+    fn off_axis(&self, periodic: &sphkit::PeriodicBox<D>, x: &Vector<D>) -> f64 {
+        let r = periodic.min_image(x - self.centre);
+        (r - self.outward * r.dot(&self.outward)).norm()
     }
 }
 
@@ -403,7 +411,9 @@ impl Outlet {
     ///   `s = −r_k + T`, `T = ⌈support · h / Δx⌉ Δx` (`Δx = (m/ρ0)^{1/D}` of the particle), so
     ///   that an adult in contact with the killers has its whole support filled;
     /// * a dying particle past the zone's far side is deleted (not when it leaves the killers'
-    ///   contact);
+    ///   contact), and so is one out of the zone sideways, farther from its axis than the
+    ///   outermost killer by their contact radius (gone through the walls around it: a dying
+    ///   particle does not answer the walls);
     /// * a dying particle that the fluid carries back inside, across the zone's inner side
     ///   (`s < −r_k`, moving inwards), becomes an adult again, and a copy of it (same mass,
     ///   density and velocity; dying) starts `T` further out, at the far side of the zone, so
@@ -458,7 +468,7 @@ impl Outlet {
 ///   [`Outlet::with_full_buffer`], once no killer is within its own support radius);
 /// * at a [reversible](Outlet::reversible) outlet the fluid may also come back in: its dying
 ///   particles fill a zone a kernel support deep past the killers and move with the fluid; one
-///   past the zone's far side is deleted, one that the fluid carries back across its inner side (a
+///   past the zone's far side (or out of it sideways) is deleted, one that the fluid carries back across its inner side (a
 ///   contact radius inside the killers) becomes an adult again and leaves a dying copy at the
 ///   zone's far side.
 ///   The paper's rules are one-way (an inlet only creates, an outlet only deletes, and neither
@@ -679,7 +689,12 @@ impl<const D: usize> Lifecycle<D> {
                     p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Killer && p.group()[i] == *g).collect();
                 let centre = killers.iter().fold(Vector::<D>::zeros(), |c, &i| c + p.pos()[i]) / killers.len() as f64;
                 let reach = killers.iter().map(|&i| support * p.h()[i]).fold(0.0, f64::max);
-                Some(Zone { centre, outward: outward.normalize(), reach })
+                let mut zone = Zone { centre, outward: outward.normalize(), reach, radius: 0.0 };
+                zone.radius = killers
+                    .iter()
+                    .map(|&i| zone.off_axis(&sphkit::PeriodicBox::none(), &p.pos()[i]))
+                    .fold(0.0, f64::max);
+                Some(zone)
             })
             .collect();
     }
@@ -807,7 +822,13 @@ impl<const D: usize> Lifecycle<D> {
                 let o = self.outlet_index(p.group()[i])?;
                 if let Some(z) = self.zones.get(o).copied().flatten() {
                     let s = z.depth(periodic, &p.pos()[i]);
-                    if s > zone_thickness(p, materials, support, i) - z.reach {
+                    // Past the far side, or out of the zone sideways: a dying particle follows the
+                    // fluid or, with no fluid about it, goes on in a straight line, through the
+                    // walls around the zone if that is where it is headed (in the carotid with
+                    // Windkessel outlets one did so at 5.7 m/s and was 2 m away by t = 0.87 s).
+                    if s > zone_thickness(p, materials, support, i) - z.reach
+                        || z.off_axis(periodic, &p.pos()[i]) > z.radius + z.reach
+                    {
                         return Some(Fate::Death(o));
                     }
                     // Back across the zone's inner side, which lies a contact radius inside the

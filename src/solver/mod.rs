@@ -436,6 +436,20 @@ impl<const D: usize, K: Kernel<D>> Simulation<D, K> {
         &self.terms
     }
 
+    /// Adds an optional term to a running simulation, replacing one of its type, from the next
+    /// step on; its parameters are checked first, and a refused term leaves the run as it was.
+    /// For a term that suits only part of a run: one that does not hold a free surface
+    /// together ([`OpenBoundaryPressure`]), say, in a vessel filled from empty, once it is full.
+    /// A checkpoint records the terms in force, and is restored only into a simulation that has
+    /// the same.
+    pub fn set_term(&mut self, t: impl OptionalTerm) -> Result<()> {
+        let mut terms = self.terms.clone();
+        terms.set(Some(t));
+        terms.validate()?;
+        self.terms = terms;
+        Ok(())
+    }
+
     /// The periodic box in force (merged from the boundaries).
     pub fn periodic(&self) -> &PeriodicBox<D> {
         &self.periodic

@@ -20,9 +20,20 @@
 //! fluid's own pressure: in the carotid at 1.25 mm with reversible outlets and Windkessel
 //! pressures it let 47 particles through the walls beside the outlets over a beat, where
 //! shifting beside the outlets alone let none. It conserves momentum only approximately; at an
-//! open boundary, where mass and momentum enter or leave, that is no loss. Beside a velocity
-//! inlet, whose new-borns' velocity is prescribed, it was not measured: [`OpenZones::Outlets`]
-//! leaves those alone.
+//! open boundary, where mass and momentum enter or leave, that is no loss.
+//!
+//! Beside a velocity inlet ([`OpenZones::Inlets`]) it is what a raised pressure needs: the
+//! new-borns move on in one row while the mothers stay, the gap that opens behind the row pulls
+//! the adults just past it back in at a force in proportion to the pressure, the new-borns pass
+//! through them, and each copy lands among adults whose continuity density does not see it
+//! appear. A channel whose outlet holds 5 % of `ρ0 c0²` grew by half in 8 time units and its
+//! middle packed to 1.58 of its lattice with the symmetric form; with the difference form beside
+//! the new-borns it stays within 0.4 % of its lattice and 0.1 % of its flow
+//! (`tests/inlet_background_pressure.rs`). It is for a pressure that stays raised: at a free
+//! surface or in tension it does not hold the fluid together. The carotid with Windkessel
+//! outlets filled from empty with it blew up within 17 ms (the adults ahead of the new-borns
+//! spread until a density fell to half); given it once full ([`crate::Simulation::set_term`]),
+//! at 0.81 s, where the blood by the inlet went into tension as the inflow slowed.
 
 use serde::{Deserialize, Serialize};
 
@@ -42,6 +53,10 @@ pub enum OpenZones {
     /// Inlets and outlets: a dying or a new-born neighbour. For a pressure-driven inlet, whose
     /// new-borns carry the inlet's pressure (`Inlet::pressure_driven` in `sphkit-boundaries`).
     InletsAndOutlets,
+    /// Inlets only: a new-born neighbour. For a velocity inlet under a raised pressure (a
+    /// Windkessel or a fixed pressure well above zero at the outlets), where the symmetric form
+    /// lets the adults pile up at the new-borns (see the [module](self)).
+    Inlets,
 }
 
 impl OpenZones {
@@ -51,6 +66,7 @@ impl OpenZones {
         match self {
             Self::Outlets => status == LifeStatus::Dying,
             Self::InletsAndOutlets => matches!(status, LifeStatus::Dying | LifeStatus::NewBorn),
+            Self::Inlets => status == LifeStatus::NewBorn,
         }
     }
 
@@ -79,6 +95,11 @@ impl OpenBoundaryPressure {
     /// The difference form beside inlets and outlets, as a pressure-driven inlet wants.
     pub fn beside_inlets_and_outlets() -> Self {
         Self { zones: OpenZones::InletsAndOutlets }
+    }
+
+    /// The difference form beside inlets only, as a velocity inlet under a raised pressure wants.
+    pub fn beside_inlets() -> Self {
+        Self { zones: OpenZones::Inlets }
     }
 
     /// Nothing to check: every choice of zones is valid.
