@@ -468,9 +468,9 @@ impl Outlet {
 ///   [`Outlet::with_full_buffer`], once no killer is within its own support radius);
 /// * at a [reversible](Outlet::reversible) outlet the fluid may also come back in: its dying
 ///   particles fill a zone a kernel support deep past the killers and move with the fluid; one
-///   past the zone's far side (or out of it sideways) is deleted, one that the fluid carries back across its inner side (a
-///   contact radius inside the killers) becomes an adult again and leaves a dying copy at the
-///   zone's far side.
+///   past the zone's far side (or out of it sideways) is deleted, one that the fluid carries
+///   back across its inner side (a contact radius inside the killers) becomes an adult again
+///   and leaves a dying copy at the zone's far side.
 ///   The paper's rules are one-way (an inlet only creates, an outlet only deletes, and neither
 ///   needs to know which side is outside); a boundary that does both needs one direction, the
 ///   way out, to know where the fluid that comes back in is drawn from;
@@ -689,12 +689,10 @@ impl<const D: usize> Lifecycle<D> {
                     p.alive_indices().filter(|&i| p.status()[i] == LifeStatus::Killer && p.group()[i] == *g).collect();
                 let centre = killers.iter().fold(Vector::<D>::zeros(), |c, &i| c + p.pos()[i]) / killers.len() as f64;
                 let reach = killers.iter().map(|&i| support * p.h()[i]).fold(0.0, f64::max);
-                let mut zone = Zone { centre, outward: outward.normalize(), reach, radius: 0.0 };
-                zone.radius = killers
-                    .iter()
-                    .map(|&i| zone.off_axis(&sphkit::PeriodicBox::none(), &p.pos()[i]))
-                    .fold(0.0, f64::max);
-                Some(zone)
+                let zone = Zone { centre, outward: outward.normalize(), reach, radius: 0.0 };
+                let none = sphkit::PeriodicBox::none();
+                let radius = killers.iter().map(|&i| zone.off_axis(&none, &p.pos()[i])).fold(0.0, f64::max);
+                Some(Zone { radius, ..zone })
             })
             .collect();
     }
